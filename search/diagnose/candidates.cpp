@@ -40,8 +40,33 @@ std::string location_key(const std::string& location) { return location.substr(0
 const std::vector<std::string>& proposed_types() {
     static const std::vector<std::string> types = {"push",           "joint_kelvin_voigt", "joint_torque_pulse",
                                                    "contact_compliance", "surface_friction", "segment_inertia",
-                                                   "initial_angular_velocity"};
+                                                   "limb_inertia",   "initial_angular_velocity"};
     return types;
+}
+
+std::vector<std::string> distal_segments(const BodyModel& body, const std::string& joint_name) {
+    const Joint* joint = body.find_joint(joint_name);
+    if (!joint) throw std::invalid_argument("no joint '" + joint_name + "'");
+    // Breadth-first from the child over the joints whose parent is already
+    // in the subtree; `seen` stops a malformed (cyclic) body from looping.
+    std::set<std::string> in_subtree = {joint->child};
+    std::vector<std::string> frontier = {joint->child};
+    while (!frontier.empty()) {
+        std::vector<std::string> next;
+        for (const std::string& parent : frontier)
+            for (const Joint& j : body.joints)
+                if (j.parent == parent && in_subtree.insert(j.child).second) next.push_back(j.child);
+        frontier = std::move(next);
+    }
+    std::vector<std::string> out;
+    for (const Segment& s : body.segments)
+        if (in_subtree.count(s.name)) out.push_back(s.name);
+    return out;
+}
+
+bool is_limb_joint(const BodyModel& body, const std::string& joint) {
+    const std::vector<std::string> segments = distal_segments(body, joint);
+    return segments.size() >= 2 && std::find(segments.begin(), segments.end(), body.root) == segments.end();
 }
 
 Candidate make_candidate(const std::string& type, const std::string& location, const BodyModel& body,
@@ -131,7 +156,43 @@ Candidate make_candidate(const std::string& type, const std::string& location, c
         c.make_effect = [segment](const std::vector<double>& p) {
             return json::array({json{{"type", "segment_inertia"}, {"segment", segment}, {"mass_scale", std::max(1e-3, p[0])}}});
         };
+    } else if (type == "limb_inertia") {
+        // One mass error shared by a whole limb (e.g. an arm's inertia taken
+        // from population percentages, seed 002): one scale, so it costs one
+        // parameter where per-segment scales would let one segment stand in
+        // for the limb (one forearm at +51 % for arms at +30 %, measured).
+        // "left_shoulder+right_shoulder": both limbs with one scale (both
+        // arms' inertia from the same percentages).
+        std::vector<std::string> segments;
+        std::set<std::string> seen;
+        for (std::size_t from = 0;;) {
+            const std::size_t plus = location.find('+', from);
+            const std::string joint = location.substr(from, plus == std::string::npos ? std::string::npos : plus - from);
+            const std::vector<std::string> limb = distal_segments(body, joint);
+            if (!is_limb_joint(body, joint))
+                throw std::invalid_argument("joint '" + joint + "' carries " + std::to_string(limb.size()) +
+                                            " segment(s) distal to it; limb_inertia needs at least 2 and not the root "
+                                            "(one segment: segment_inertia)");
+            for (const std::string& s : limb)
+                if (!seen.insert(s).second)
+                    throw std::invalid_argument("limbs '" + location + "' share segment '" + s + "'");
+            segments.insert(segments.end(), limb.begin(), limb.end());
+            if (plus == std::string::npos) break;
+            from = plus + 1;
+        }
+        c.parameters = {{"mass_scale", "1", options.mass_scale_min, options.mass_scale_max, 1.0}};
+        std::string members;
+        for (const std::string& s : segments) members += (members.empty() ? "" : ", ") + s;
+        c.origin = "one mass scale for the segments distal to " + location + " (" + members + ")";
+        c.make_effect = [segments](const std::vector<double>& p) {
+            json out = json::array();
+            for (const std::string& segment : segments)
+                out.push_back(json{{"type", "segment_inertia"}, {"segment", segment}, {"mass_scale", std::max(1e-3, p[0])}});
+            return out;
+        };
     } else if (type == "initial_angular_velocity") {
+        if (body.base == BaseType::fixed)
+            throw std::invalid_argument("a body with a fixed base has no whole-body angular velocity");
         const double w = options.spin_max_deg_s;
         c.location = "body";
         c.id = type + ":body";
@@ -163,7 +224,7 @@ std::vector<Candidate> propose_candidates(const BodyModel& body, const Scene& sc
         if (!wanted_type(type) || !wanted_location(location)) return;
         Candidate c = make_candidate(type, location, body, scene, data_end_s, options, event);
         if (!ids.insert(c.id).second) return;
-        c.origin = origin;
+        c.origin = c.origin.empty() ? origin : origin + ": " + c.origin;
         out.push_back(std::move(c));
     };
 
@@ -212,7 +273,7 @@ std::vector<Candidate> propose_candidates(const BodyModel& body, const Scene& sc
             }
             Candidate c = make_candidate(type, location, body, scene, data_end_s, options, event);
             if (!ids.insert(c.id).second) continue;
-            c.origin = "requested";
+            c.origin = c.origin.empty() ? "requested" : "requested: " + c.origin;
             out.push_back(std::move(c));
         }
         return out;
@@ -252,7 +313,11 @@ std::vector<Candidate> propose_candidates(const BodyModel& body, const Scene& sc
     for (const std::string& s : touched) add("contact_compliance", s, "catalogue: the body touches " + s, -1.0);
     for (const std::string& s : touched) add("surface_friction", s, "catalogue: the body touches " + s, -1.0);
     for (const Segment& s : body.segments) add("segment_inertia", s.name, "catalogue", -1.0);
-    add("initial_angular_velocity", "body", "catalogue", -1.0);
+    for (const Joint& j : body.joints) {
+        if (!is_limb_joint(body, j.name)) continue;
+        add("limb_inertia", j.name, "catalogue", -1.0);
+    }
+    if (body.base != BaseType::fixed) add("initial_angular_velocity", "body", "catalogue", -1.0);
     return out;
 }
 

@@ -13,7 +13,8 @@
 //    the window;
 //  - the catalogue at every plausible location: a spring at each knee, ankle
 //    and hip DOF 0, the compliance and friction of every surface the
-//    baseline touches, a mass error of every segment, an initial spin.
+//    baseline touches, a mass error of every segment and of every limb (the
+//    segments distal to a joint, one scale), an initial spin.
 // Every candidate's start values mean "no effect", so a refit starts from
 // the baseline.
 
@@ -41,7 +42,7 @@ struct CandidateParameter {
 struct Candidate {
     std::string id;            // "segment_inertia:left_upper_arm"
     std::string type;          // the effect type
-    std::string location;      // segment, "joint/dof" or surface
+    std::string location;      // segment, joint or "joint+joint" (limb_inertia), "joint/dof" or surface
     std::string origin;        // why it was proposed
     std::vector<CandidateParameter> parameters;
     // > 0: the fit first matches only the training samples up to this time
@@ -51,7 +52,8 @@ struct Candidate {
     // 24.7 times the noise's within 2 ms of the true time (measured).
     double focus_end_s = -1.0;
     // The effect objects for parameter values (one per parameter, in order):
-    // an array of one effect, or two for a push between steps (below).
+    // an array of one effect, two for a push between steps (below), or one
+    // segment_inertia per segment of a limb (limb_inertia).
     std::function<nlohmann::json(const std::vector<double>&)> make_effect;
 };
 
@@ -77,6 +79,15 @@ struct CandidateOptions {
 
 // The types propose_candidates knows, in catalogue order.
 const std::vector<std::string>& proposed_types();
+
+// The segments distal to `joint`: its child and all the child's
+// descendants in the body's joint tree, in the order of body.segments.
+// Throws std::invalid_argument for a joint the body lacks.
+std::vector<std::string> distal_segments(const BodyModel& body, const std::string& joint);
+
+// Whether `limb_inertia` is proposed at `joint`: its distal subtree has at
+// least 2 segments (one is `segment_inertia`) and not the root.
+bool is_limb_joint(const BodyModel& body, const std::string& joint);
 
 // `baseline`: the baseline fit's simulation; `residuals`: its residuals
 // (windows); `id`: inverse-dynamics residuals of the data, or null.

@@ -19,10 +19,14 @@
 //   the engine's momentum, the motion stays planar.
 // (The text table is printed by the `validate --seeds` run of
 // validate_seeds_test.cpp, which runs every study.)
+// - step 4, reduced (README.md, "diagnose"): `diagnose` of the heavy-armed
+//   subject's arm swings names both arms' inertia with one scale, not one
+//   forearm, and the scale is the generating body's.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -135,6 +139,47 @@ TEST(ValidateSeedsBackwardFall, GeneratedExperimentIsWhatTheCasesSay) {
             // Markers at 250 Hz, plates at 500 Hz over the same record.
             EXPECT_NEAR(g.at("plate_samples").get<double>(), 2.0 * g.at("marker_frames").get<double>(), 2.0);
         }
+}
+
+// Step 4 reduced to keep it fast (the full run, every candidate over the
+// 4 s record, takes minutes: README.md): the first 2.3 s of the arm swings
+// (the departures are at 1.3-2.2 s), the grouped candidate against the
+// forearm that the per-segment catalogue names, a small refit budget.
+TEST(ValidateSeedsBackwardFall, DiagnoseNamesBothArmsInertiaWithTheGeneratingScale) {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::path(FALLRECON_TEST_TMP) / "backward_fall_heavy_arms";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string here = std::string(FALLRECON_SOURCE_DIR) + "/cases/seeds/backward_fall/";
+    const fs::path data = dir / "data";
+    fallrecon::test::CliRun r = fallrecon::test::run_cli(
+        "synth " + here + "arm_swings_heavy_arms.json --noise 0.001 --force-noise 0.5 --rate 250 --seed 2002 "
+        "--set simulation.max_time_s=2.3 --quiet --out " + data.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const std::string diagnose = "diagnose " + here + "arm_swings.json --data " + (data / "markers.trc").string() + " " +
+                                 (data / "markers.json").string() + " " + (data / "forces.csv").string() +
+                                 " --threads 1 --max-effects 1 --wald-only --no-inverse-dynamics --evals 6 --quiet";
+    // A wrist carries one segment (the hand): not a limb; nothing is written.
+    r = fallrecon::test::run_cli(diagnose + " --candidate limb_inertia:right_wrist --out " + (dir / "bad").string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "bad" / "diagnosis.json"));
+    r = fallrecon::test::run_cli(diagnose +
+                                 " --candidate limb_inertia:left_shoulder+right_shoulder"
+                                 " --candidate segment_inertia:right_lower_arm --out " + (dir / "out").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(dir / "out" / "diagnosis.json");
+    const json d = json::parse(in);
+    ASSERT_TRUE(d.at("named_cause").is_object()) << d.at("verdict");
+    EXPECT_EQ(d["named_cause"]["id"], "limb_inertia:left_shoulder+right_shoulder");
+    // The arms were 30 % heavier: measured 1.2995 here (1.2785 over the
+    // whole record with the default budget). The tolerance, 0.05, is the
+    // limb's in candidates_test.cpp; the forearm alone fits 1.716 here.
+    EXPECT_NEAR(d["named_cause"]["parameters"][0]["value"].get<double>(), 1.3, 0.05);
+    EXPECT_EQ(d["named_cause"]["effects"].size(), 6u);  // upper arm, forearm, hand of each side
+    // Measured 0.89 of the baseline's held-out chi2 removed; what is left is
+    // mostly the plates: the torso of the generating body was lighter by the
+    // arms' extra mass, which the candidate does not take away.
+    EXPECT_GT(d.at("held_out_gain_fraction").get<double>(), 0.5);
 }
 
 }  // namespace
