@@ -43,6 +43,7 @@ struct DiagnoseCommandOptions {
     std::vector<std::string> locations;
     std::vector<std::string> only;
     bool no_inverse_dynamics = false;
+    bool wald_only = false;
     int evaluations_per_parameter = 10;
 };
 
@@ -66,6 +67,7 @@ int run_diagnose(const DiagnoseCommandOptions& options) {
     run.candidates.locations = options.locations;
     run.candidates.only = options.only;
     run.inverse_dynamics = !options.no_inverse_dynamics;
+    run.profile = !options.wald_only;
     run.fit.evaluations_per_parameter = options.evaluations_per_parameter;
     run.threads = options.threads;
 
@@ -126,8 +128,38 @@ int run_diagnose(const DiagnoseCommandOptions& options) {
                 std::cout << "  " << i + 1 << ". " << ranked[i].candidate.id << ": gain " << ranked[i].held_out_gain
                           << ", p " << ranked[i].test.p_value << (ranked[i].significant ? " (significant)" : "") << "\n";
         }
-        std::cout << d.verdict << "\n"
-                  << d.simulations << " simulations in " << seconds << " s\n"
+        std::cout << d.verdict << "\n";
+        std::vector<nlohmann::json> causes;
+        if (!record["named_cause"].is_null()) causes.push_back(record["named_cause"]);
+        for (const auto& c : record["additional_causes"]) causes.push_back(c);
+        for (const auto& c : causes) {
+            if (c.value("refit_by_profile", false))
+                std::cout << "  " << c["id"].get<std::string>()
+                          << ": the profile met a lower training chi2 than the fit, which had stopped in a local minimum;"
+                             " values from the profile\n";
+            for (const auto& p : c["parameters"]) {
+                std::cout << "  " << p["name"].get<std::string>() << " " << p["value"].get<double>() << " "
+                          << p["unit"].get<std::string>();
+                if (p["ci95"].is_array()) {
+                    std::cout << ", 95 % " << (p.contains("profile") ? "profile" : "Wald") << " interval ["
+                              << p["ci95"][0].get<double>() << ", " << p["ci95"][1].get<double>() << "]";
+                    if (p.contains("profile")) {
+                        const auto& pr = p["profile"];
+                        if (pr["lower_at_bound"].get<bool>() || pr["upper_at_bound"].get<bool>())
+                            std::cout << " (reaches the candidate's range bound)";
+                        if (!pr["contiguous"].get<bool>()) std::cout << " (not contiguous)";
+                        const int minima = pr["local_minima"].get<int>();
+                        const double scale = pr["scale"].get<double>();
+                        if (!pr["contiguous"].get<bool>() || scale > 2.0)
+                            std::cout << "\n    caution: the profile has " << minima << " local minima and the best fit leaves "
+                                      << scale << " times the noise's chi2 per degree of freedom; each profile value is "
+                                         "a local refit, so the interval is conditional on those refits";
+                    }
+                }
+                std::cout << "\n";
+            }
+        }
+        std::cout << d.simulations << " simulations in " << seconds << " s\n"
                   << "wrote " << (out / "diagnosis.json").string() << ", " << (out / "extended_case.json").string()
                   << " and " << (out / "report.html").string() << "\n";
     }
@@ -155,7 +187,11 @@ Runner register_diagnose_command(CLI::App& app) {
     command->add_option("--types", options->types, "Only these effect types (repeatable)");
     command->add_option("--locations", options->locations, "Only these segments, joints or surfaces (repeatable)");
     command->add_option("--candidate", options->only,
-                        "Only this candidate, type:location (repeatable), e.g. push:head, segment_inertia:left_upper_arm");
+                        "Only this candidate, type:location (repeatable), e.g. push:head, segment_inertia:left_upper_arm, "
+                        "limb_inertia:left_shoulder (every segment distal to the joint, one mass scale)");
+    command->add_flag("--wald-only", options->wald_only,
+                      "Named parameters' intervals from the local curvature only, without the profile (cheaper; "
+                      "optimistic where the fall is chaotic)");
     command->add_flag("--no-inverse-dynamics", options->no_inverse_dynamics,
                       "Do not propose candidates from inverse-dynamics residuals");
     command->add_option("--evals", options->evaluations_per_parameter,

@@ -20,6 +20,57 @@ std::vector<double> numbers(const json& j, const char* key) {
     return out;
 }
 
+std::string interval_text(const json& x) {
+    if (!x.is_array() || x.size() != 2 || !x[0].is_number() || !x[1].is_number()) return "-";
+    return shown(x[0].get<double>(), 4) + " to " + shown(x[1].get<double>(), 4);
+}
+
+// The named causes' parameters with their intervals, and each profile drawn.
+void named_causes(HtmlPage& page, const json& d) {
+    std::vector<json> causes;
+    if (d.contains("named_cause") && d["named_cause"].is_object()) causes.push_back(d["named_cause"]);
+    for (const json& c : d.value("additional_causes", json::array())) causes.push_back(c);
+    if (causes.empty()) return;
+    page.heading("Named causes and their parameters");
+    std::vector<std::vector<Cell>> rows;
+    std::vector<std::string> svgs;
+    for (const json& c : causes) {
+        const std::string id = c.value("id", std::string("?"));
+        for (const json& p : c.value("parameters", json::array())) {
+            std::string notes;
+            if (c.value("refit_by_profile", false)) notes += "moved by the profile from a local minimum; ";
+            if (p.contains("profile")) {
+                const json& pr = p["profile"];
+                if (!pr.value("contiguous", true)) notes += "not contiguous; ";
+                if (pr.value("lower_at_bound", false) || pr.value("upper_at_bound", false)) notes += "reaches a bound; ";
+                notes += std::to_string(pr.value("local_minima", 0)) + " local minima; s = " + shown(number(pr, "scale"), 2);
+                std::vector<double> x, y;
+                const double best = number(pr, "best_chi2_train");
+                for (const json& point : pr.value("points", json::array()))
+                    if (point.is_array() && point.size() == 2 && point[1].is_number()) {
+                        x.push_back(point[0].get<double>());
+                        y.push_back(point[1].get<double>() - best);
+                    }
+                const svg::Series profile{"profile", x, y, "#1f77b4", ""};
+                svgs.push_back(svg::line_plot({profile},
+                                              {id + ": " + p.value("name", std::string("?")), p.value("unit", std::string("")),
+                                               "training chi2 - lowest"},
+                                              360, 220));
+            }
+            rows.push_back({text_cell(id), text_cell(p.value("name", std::string("?"))),
+                            number_cell(number(p, "value"), 4), text_cell(p.value("unit", std::string(""))),
+                            text_cell(interval_text(p.value("ci95", json()))),
+                            text_cell(interval_text(p.value("wald_ci95", json()))), text_cell(notes)});
+        }
+    }
+    page.table({"cause", "parameter", "value", "unit", "95 % interval (profile)", "Wald 95 %", "notes"}, rows,
+               "diagnosis-named-causes");
+    if (!svgs.empty())
+        page.figures_row(svgs, "Profiles: the parameter held at each value, everything else refitted to the training data "
+                               "(docs/diagnose.md, Uncertainty). The interval is where the curve stays within 3.84 s of "
+                               "its lowest point.");
+}
+
 }  // namespace
 
 void diagnosis_section(HtmlPage& page, const json& d) {
@@ -30,6 +81,7 @@ void diagnosis_section(HtmlPage& page, const json& d) {
                    shown(number(base, "chi2_per_sample"), 2) + "; held-out gain of the final model " +
                    shown(number(d, "held_out_gain"), 1) + " (" + shown(100.0 * number(d, "held_out_gain_fraction"), 1) +
                    " % of the baseline's held-out chi2).");
+    named_causes(page, d);
     if (base.contains("residuals") && base["residuals"].contains("where_and_when")) {
         std::string text;
         for (const json& w : base["residuals"]["where_and_when"])

@@ -5,6 +5,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -28,8 +29,94 @@ struct RoundBase {
     int parameters = 0;
 };
 
+// Gains, F-test, BIC and significance of a candidate's fit against the round's baseline.
+void score_against(CandidateResult& r, const RoundBase& base, double threshold_p, double base_bic) {
+    const int k = static_cast<int>(r.candidate.parameters.size() - r.prior_parameters);  // the parameters it adds
+    const Score& s = r.fit.score;
+    if (!s.valid) {
+        r.train_gain = r.held_out_gain = -std::numeric_limits<double>::infinity();
+    } else {
+        r.train_gain = base.fit.score.chi2_train - s.chi2_train;
+        r.held_out_gain = base.fit.score.chi2_held - s.chi2_held;
+        r.test = held_out_f_test(r.held_out_gain, k, s.chi2_held, s.n_held);
+    }
+    r.bic = bic_of(s, base.parameters + k);
+    r.delta_bic = r.bic - base_bic;
+    r.significant = s.valid && r.test.p_value < threshold_p;
+}
+
+// Forward selection: a candidate of a later round carries the effects named
+// before it, their parameters first (starting at their fitted values, named
+// "<earlier id>:<parameter>"), screened and refitted with its own, so that
+// an effect named first cannot keep a value that only compensated for the
+// one still missing. Measured, with a knee spring of 6 N m/deg and a left
+// upper arm x 1.8 hidden: round 1 fitted the spring alone at 1.95; with it
+// held there, round 2 named the right arm x 0.63; with it refitted from 1.95
+// but screened only in the arm, the right arm x 0.40 (spring 3.89); screened
+// in both, the left arm x 1.789 with the spring at 6.07 (held-out chi2 per
+// sample 1.58; forward_selection_test.cpp).
+Candidate with_earlier(const Candidate& earlier, const std::vector<double>& earlier_values, const Candidate& next) {
+    Candidate c = next;
+    c.parameters.clear();
+    for (std::size_t i = 0; i < earlier.parameters.size(); ++i) {
+        CandidateParameter q = earlier.parameters[i];
+        if (q.name.find(':') == std::string::npos) q.name = earlier.id + ":" + q.name;
+        q.start = earlier_values.at(i);
+        c.parameters.push_back(q);
+    }
+    c.parameters.insert(c.parameters.end(), next.parameters.begin(), next.parameters.end());
+    c.origin = next.origin + "; with the effects named before, refitted";
+    const std::size_t n = earlier.parameters.size();
+    c.make_effect = [first = earlier.make_effect, second = next.make_effect, n](const std::vector<double>& values) {
+        json out = json::array();
+        auto append = [&](const json& e) {
+            if (e.is_array())
+                for (const json& x : e) out.push_back(x);
+            else
+                out.push_back(e);
+        };
+        append(first(std::vector<double>(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n))));
+        append(second(std::vector<double>(values.begin() + static_cast<std::ptrdiff_t>(n), values.end())));
+        return out;
+    };
+    return c;
+}
+
+// Profile intervals of the named candidate's parameters (in parallel); when
+// a profile met a lower training chi2, the fit moves there and is rescored.
+void profile_named(const RoundBase& base, const DataScorer& scorer, DiagnosisRound& round, const DiagnoseOptions& options,
+                   int& simulations) {
+    CandidateResult& named = round.ranked[*round.named];
+    const std::size_t from = named.prior_parameters;  // earlier rounds' parameters were profiled there
+    const std::size_t k = named.candidate.parameters.size() - from;
+    round.profiles.assign(k, {});
+    const int in_model = base.parameters + static_cast<int>(k);
+    const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(std::max(1, threads));
+    arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
+            round.profiles[j] = profile_interval(base.setup, scorer, named.candidate, named.fit, from + j, in_model,
+                                                 options.profile_options);
+        });
+    });
+    const ProfilePoint* better = nullptr;
+    for (const ProfileInterval& p : round.profiles) {
+        simulations += p.simulations;
+        if (p.improved_fit && (!better || p.best.chi2_train < better->chi2_train)) better = &p.best;
+    }
+    if (!better) return;
+    round.refit_by_profile = true;
+    round.chi2_train_before_profile = named.fit.score.chi2_train;
+    named.fit.unknowns = better->unknowns;
+    named.fit.parameters = better->parameters;
+    named.fit.score = evaluate_fit(base.setup, scorer, named.fit.unknowns, &named.candidate, named.fit.parameters, true);
+    ++simulations;
+    named.fit.simulations += 1;
+    score_against(named, base, round.threshold_p, bic_of(base.fit.score, base.parameters));
+}
+
 DiagnosisRound run_round(const RoundBase& base, const DataScorer& scorer, const std::vector<Candidate>& candidates,
-                         const DiagnoseOptions& options, int& simulations, int round_index) {
+                         std::size_t prior_parameters, const DiagnoseOptions& options, int& simulations, int round_index) {
     DiagnosisRound round;
     std::vector<CandidateResult> results(candidates.size());
     std::mutex progress_mutex;
@@ -37,6 +124,7 @@ DiagnosisRound run_round(const RoundBase& base, const DataScorer& scorer, const 
     auto work = [&](std::size_t i) {
         CandidateResult& r = results[i];
         r.candidate = candidates[i];
+        r.prior_parameters = prior_parameters;
         r.fit = fit(base.setup, scorer, &r.candidate, base.fit.unknowns, options.fit);
         if (options.progress) {
             std::lock_guard<std::mutex> lock(progress_mutex);
@@ -55,18 +143,7 @@ DiagnosisRound run_round(const RoundBase& base, const DataScorer& scorer, const 
     round.threshold_p = options.alpha / m;
     for (CandidateResult& r : results) {
         simulations += r.fit.simulations;
-        const int k = static_cast<int>(r.candidate.parameters.size());
-        const Score& s = r.fit.score;
-        if (!s.valid) {
-            r.train_gain = r.held_out_gain = -std::numeric_limits<double>::infinity();
-        } else {
-            r.train_gain = base.fit.score.chi2_train - s.chi2_train;
-            r.held_out_gain = base.fit.score.chi2_held - s.chi2_held;
-            r.test = held_out_f_test(r.held_out_gain, k, s.chi2_held, s.n_held);
-        }
-        r.bic = bic_of(s, base.parameters + k);
-        r.delta_bic = r.bic - base_bic;
-        r.significant = s.valid && r.test.p_value < round.threshold_p;
+        score_against(r, base, round.threshold_p, base_bic);
     }
     std::stable_sort(results.begin(), results.end(), [](const CandidateResult& a, const CandidateResult& b) {
         return a.held_out_gain > b.held_out_gain;
@@ -95,7 +172,7 @@ std::vector<ParameterEstimate> parameter_estimates(const RoundBase& base, const 
     const Candidate& c = named.candidate;
     const double f0 = named.fit.score.chi2_total();
     const int n = named.fit.score.n_total();
-    const int p = base.parameters + static_cast<int>(c.parameters.size());
+    const int p = base.parameters + static_cast<int>(c.parameters.size() - named.prior_parameters);
     const double scale = n > p ? std::max(1.0, f0 / (n - p)) : 1.0;  // residual chi2 per sample, at least the noise's
     for (std::size_t j = 0; j < c.parameters.size(); ++j) {
         const CandidateParameter& q = c.parameters[j];
@@ -138,6 +215,7 @@ json candidate_json(const CandidateResult& r, int rank) {
             {"origin", r.candidate.origin},
             {"parameters", parameters},
             {"effects", r.candidate.make_effect(r.fit.parameters)},
+            {"refitted_earlier_parameters", r.prior_parameters},
             {"status", r.fit.score.status},
             {"train_gain", number_or_null(r.train_gain)},
             {"held_out_gain", number_or_null(r.held_out_gain)},
@@ -237,39 +315,40 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
                            d.id ? &*d.id : nullptr, scorer.end_time_s(), candidate_options);
 
     d.final_fit = base.fit;
-    const Candidate* final_candidate = nullptr;
+    // The effects named so far, as one candidate whose parameters are refitted with each new one.
+    std::optional<Candidate> named_so_far;
     for (int round_index = 0; round_index < std::max(1, options.max_effects); ++round_index) {
         if (candidates.empty()) break;
-        DiagnosisRound round = run_round(base, scorer, candidates, options, d.simulations, round_index);
+        std::vector<Candidate> round_candidates;
+        if (named_so_far)
+            for (const Candidate& c : candidates) round_candidates.push_back(with_earlier(*named_so_far, d.final_fit.parameters, c));
+        const std::size_t prior = named_so_far ? named_so_far->parameters.size() : 0;
+        DiagnosisRound round = run_round(base, scorer, named_so_far ? round_candidates : candidates, prior, options,
+                                         d.simulations, round_index);
         const bool named = round.named.has_value();
         if (!named && !round.indistinguishable.empty()) d.ambiguous = true;
-        if (named && options.uncertainty)
+        if (named && options.uncertainty) {
+            if (options.profile) profile_named(base, scorer, round, options, d.simulations);
             round.parameters = parameter_estimates(base, scorer, round.ranked[*round.named], d.simulations);
+        }
         d.rounds.push_back(std::move(round));
         if (!named) break;
         d.named_rounds.push_back(d.rounds.size() - 1);
         const CandidateResult& winner = d.rounds.back().ranked[*d.rounds.back().named];
         d.final_fit = winner.fit;
-        final_candidate = &winner.candidate;
-        // The next round: the named effect kept at its fitted values.
+        named_so_far = winner.candidate;
+        // The next round is compared with this fit; the new candidate's parameters are the ones it adds.
         RoundBase next;
         next.setup = base.setup;
-        next.setup.fixed_effects.push_back(winner.candidate.make_effect(winner.fit.parameters));
         next.fit = winner.fit;
-        next.fit.parameters.clear();
-        next.parameters = base.parameters + static_cast<int>(winner.candidate.parameters.size());
+        next.parameters = base.parameters + static_cast<int>(winner.candidate.parameters.size() - prior);
         const std::string id = winner.candidate.id;
         candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                         [&](const Candidate& x) { return x.id == id; }),
                          candidates.end());
-        if (round_index + 1 < options.max_effects) {
-            base = std::move(next);
-            final_candidate = nullptr;  // its effect is now one of base.setup.fixed_effects
-            d.final_fit.parameters.clear();
-        } else {
-            break;
-        }
+        base = std::move(next);
     }
+    const Candidate* final_candidate = named_so_far ? &*named_so_far : nullptr;
     // The extended case and the final residuals.
     d.extended_case = fitted_case_json(base.setup, d.final_fit.unknowns, final_candidate, d.final_fit.parameters);
     if (d.named_rounds.empty()) d.final_residuals = d.baseline_residuals;
@@ -290,7 +369,20 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
         for (const auto& t : r.indistinguishable) list += ", " + t.id;
         d.verdict = "ambiguous: " + list + " explain the held-out data equally well";
     } else {
-        d.verdict = "no discrepancy beyond measurement noise";
+        // Nothing named is not "nothing wrong" when the baseline itself departs
+        // (e.g. seed 004's peak hand force, 94.8 sigma above the measured one, in
+        // training data only): say so.
+        const auto& windows = d.baseline_residuals.windows;
+        if (windows.empty()) {
+            d.verdict = "no discrepancy beyond measurement noise";
+        } else {
+            std::string example;
+            for (const ChannelResidual& c : d.baseline_residuals.channels)
+                if (c.name == windows.front().first) example = describe_window(c, windows.front().second);
+            d.verdict = "no cause named: the baseline departs from the data (" + std::to_string(windows.size()) +
+                        " departure window" + (windows.size() == 1 ? "" : "s") + (example.empty() ? "" : ", e.g. " + example) +
+                        "), but no candidate's held-out gain is significant against the noise";
+        }
     }
     return d;
 }
@@ -358,11 +450,38 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
         for (std::size_t i = 0; i < w.candidate.parameters.size(); ++i) {
             const CandidateParameter& q = w.candidate.parameters[i];
             json p = {{"name", q.name}, {"unit", q.unit}, {"value", w.fit.parameters[i]}};
-            if (i < r.parameters.size() && std::isfinite(r.parameters[i].sigma)) {
-                p["sigma"] = r.parameters[i].sigma;
-                p["ci95"] = {w.fit.parameters[i] - 1.96 * r.parameters[i].sigma, w.fit.parameters[i] + 1.96 * r.parameters[i].sigma};
+            const bool wald = i < r.parameters.size() && std::isfinite(r.parameters[i].sigma);
+            p["sigma"] = wald ? json(r.parameters[i].sigma) : json(nullptr);
+            p["wald_ci95"] = wald ? json::array({w.fit.parameters[i] - 1.96 * r.parameters[i].sigma,
+                                                 w.fit.parameters[i] + 1.96 * r.parameters[i].sigma})
+                                  : json(nullptr);
+            const ProfileInterval* profiled = nullptr;
+            for (const ProfileInterval& x : r.profiles)
+                if (x.parameter == i) profiled = &x;
+            if (profiled) {
+                const ProfileInterval& pr = *profiled;
+                json points = json::array();
+                for (const ProfilePoint& x : pr.points)
+                    points.push_back(json::array({x.value, number_or_null(x.chi2_train)}));
+                p["ci95"] = json::array({pr.outer_lower, pr.outer_upper});
+                p["profile"] = {{"lower", pr.lower},
+                                {"upper", pr.upper},
+                                {"outer_lower", pr.outer_lower},
+                                {"outer_upper", pr.outer_upper},
+                                {"local_minima", pr.local_minima},
+                                {"lower_at_bound", pr.lower_at_bound},
+                                {"upper_at_bound", pr.upper_at_bound},
+                                {"contiguous", pr.contiguous},
+                                {"delta_chi2", pr.delta_chi2},
+                                {"scale", pr.scale},
+                                {"fit_value", pr.estimate},
+                                {"best_value", pr.best.value},
+                                {"best_chi2_train", number_or_null(pr.best.chi2_train)},
+                                {"improved_fit", pr.improved_fit},
+                                {"simulations", pr.simulations},
+                                {"points", points}};
             } else {
-                p["sigma"] = nullptr;
+                p["ci95"] = p["wald_ci95"];
             }
             parameters.push_back(p);
         }
@@ -375,7 +494,15 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                     {"f", w.test.f},
                     {"p_value", w.test.p_value},
                     {"delta_bic", w.delta_bic},
-                    {"interval", "Wald: curvature of the total chi2 along the parameter, others held, scaled by chi2 per sample"}};
+                    {"refit_by_profile", r.refit_by_profile},
+                    {"chi2_train_before_profile", r.refit_by_profile ? json(r.chi2_train_before_profile) : json(nullptr)},
+                    {"interval",
+                     r.profiles.empty()
+                         ? "Wald: curvature of the total chi2 along the parameter, others held, scaled by chi2 per sample"
+                         : "profile: the parameter held along its range, the unknowns and the effect's other parameters "
+                           "refitted to the training chi2; the values within 3.84 s of the lowest profile (s: training chi2 "
+                           "per degree of freedom, at least 1) span profile.lower-upper; ci95 = the nearest scanned "
+                           "values outside them (conservative); wald_ci95 for comparison"}};
     };
     out["named_cause"] = d.named_rounds.empty() ? json(nullptr) : cause_json(0);
     json more = json::array();

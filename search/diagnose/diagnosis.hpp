@@ -15,11 +15,14 @@
 //    (tie_test: their held-out chi2 differ by less than the chi2(1)
 //    quantile at 1 - ambiguity_alpha in units of the noise left) the round
 //    is ambiguous and nothing is named;
-// 5. greedy forward selection: with the named effect kept at its fitted
-//    values, the next round looks for a second one against it;
-// 6. the named parameters' uncertainty from the curvature of the total
-//    chi2 along each parameter, the others held, scaled by the residual
-//    chi2 per sample (a Wald interval).
+// 5. greedy forward selection: the next round looks for a second effect
+//    against the named one, whose parameters are refitted with each new
+//    candidate (from their fitted values) so that the first cannot keep a
+//    value that only stood in for the missing second;
+// 6. the named parameters' uncertainty: profile intervals
+//    (profile_interval.hpp: the parameter held along its range, everything
+//    else refitted), and for comparison the curvature of the total chi2
+//    along each parameter, the others held (a Wald interval).
 // Deterministic: each candidate's refit is sequential and seeded; candidates
 // run in parallel but are collected in their fixed order.
 
@@ -34,6 +37,7 @@
 #include "search/diagnose/candidates.hpp"
 #include "search/diagnose/fit.hpp"
 #include "search/diagnose/id_residuals.hpp"
+#include "search/diagnose/profile_interval.hpp"
 #include "search/diagnose/residuals.hpp"
 #include "search/diagnose/significance.hpp"
 
@@ -48,6 +52,8 @@ struct DiagnoseOptions {
     int max_effects = 2;             // greedy forward selection: effects named at most
     bool inverse_dynamics = true;    // propose from the inverse-dynamics residuals
     bool uncertainty = true;         // intervals of the named parameters
+    bool profile = true;             // profile intervals (else Wald only)
+    ProfileOptions profile_options;
     int threads = 1;                 // candidates refitted in parallel; <= 0: all hardware threads
     std::function<void(const std::string&)> progress;  // called from worker threads, serialised
 };
@@ -59,7 +65,8 @@ struct ParameterEstimate {
 };
 
 struct CandidateResult {
-    Candidate candidate;
+    Candidate candidate;             // in later rounds: with the effects named before (their parameters first)
+    std::size_t prior_parameters = 0;  // how many of its parameters are those earlier effects' (refitted with it)
     FitResult fit;
     double train_gain = 0.0;
     double held_out_gain = 0.0;      // chi2 units
@@ -78,7 +85,12 @@ struct DiagnosisRound {
         VuongTest vuong;  // for the record
     };
     std::vector<Tie> indistinguishable;    // significant candidates tied with the best
-    std::vector<ParameterEstimate> parameters;  // of the named one
+    std::vector<ParameterEstimate> parameters;  // of the named one (Wald)
+    std::vector<ProfileInterval> profiles;      // of the named one, per parameter
+    // The profile met a lower training chi2 than the named fit: the fit is
+    // replaced by that point (the same minimisation, continued) and rescored.
+    bool refit_by_profile = false;
+    double chi2_train_before_profile = 0.0;
 };
 
 struct Diagnosis {

@@ -61,7 +61,11 @@ double normal_two_sided(double z) { return std::erfc(std::fabs(z) / std::sqrt(2.
 FTest held_out_f_test(double gain, int k, double chi2_candidate, int n) {
     FTest out;
     if (!(gain > 0.0) || k < 1 || n <= k || !(chi2_candidate > 0.0)) return out;
-    out.f = (gain / k) / (chi2_candidate / n);
+    // The noise left, in units of the channels' sigma, at least 1: held-out
+    // channels that the model follows more closely than their sigma (a
+    // prescribed, tracked joint angle: chi2 per sample 1.2e-5 on seed 004's
+    // shoulder, measured) would otherwise make a negligible gain look significant.
+    out.f = (gain / k) / std::max(1.0, chi2_candidate / n);
     out.p_value = f_upper_tail(out.f, k, n - k);
     return out;
 }

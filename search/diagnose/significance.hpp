@@ -18,7 +18,7 @@ double f_upper_tail(double f, double d1, double d2);
 double normal_two_sided(double z);
 
 struct FTest {
-    double f = 0.0;        // (gain / k) / (chi2_candidate / n)
+    double f = 0.0;        // (gain / k) / max(1, chi2_candidate / n)
     double p_value = 1.0;  // P(F(k, n - k) > f)
 };
 

@@ -82,6 +82,13 @@ TEST(DiagnoseCommand, NamesAHiddenKneeSpringAndWritesAnExtendedCaseThatSimulates
     EXPECT_NE(report.find("id=\"diagnosis-round-1\""), std::string::npos);
     EXPECT_NE(report.find("joint_kelvin_voigt:right_knee/flexion"), std::string::npos);
     EXPECT_NE(report.find("<svg"), std::string::npos);
+    // The named cause's profile interval: in the JSON (holding the fitted value) and in the report's table.
+    const nlohmann::json& q = d["named_cause"]["parameters"][0];
+    ASSERT_TRUE(q.at("ci95").is_array());
+    EXPECT_LE(q["ci95"][0].get<double>(), q["value"].get<double>());
+    EXPECT_GE(q["ci95"][1].get<double>(), q["value"].get<double>());
+    EXPECT_TRUE(q.at("profile").at("points").is_array());
+    EXPECT_NE(report.find("id=\"diagnosis-named-causes\""), std::string::npos);
     const nlohmann::json extended = read_json(dir / "out" / "extended_case.json");
     ASSERT_EQ(extended.at("effects").size(), 1u);
     EXPECT_EQ(extended["effects"][0]["type"], "joint_kelvin_voigt");

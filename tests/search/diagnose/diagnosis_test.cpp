@@ -31,6 +31,7 @@ DiagnoseOptions test_options(const std::vector<std::string>& candidates) {
     o.inverse_dynamics = false;
     o.max_effects = 1;
     o.threads = 1;
+    o.profile = false;  // profile_interval_test.cpp: the naming does not depend on it, its cost would
     o.fit.screen_levels = 5;
     o.fit.screen_points_per_parameter = 4;
     o.fit.evaluations_per_parameter = 8;

@@ -32,6 +32,8 @@ TEST(Significance, HeldOutFTestIsOneWithoutGain) {
     EXPECT_NEAR(t.f, 20.0, 1e-12);
     EXPECT_LT(t.p_value, 1e-8);
     EXPECT_GT(t.p_value, 0.0);
+    // Held-out residuals far inside their sigma do not shrink the denominator below the noise's.
+    EXPECT_NEAR(held_out_f_test(40.0, 2, 1.0, 1000).f, 20.0, 1e-12);
 }
 
 TEST(Significance, Chi2QuantileAndTie) {
