@@ -23,6 +23,7 @@ const std::vector<Quantity>& quantities() {
         {"peak_force_N", true, "N", {{"N", 1.0}, {"kN", 1e3}}},
         {"first_contact_time_s", true, "s", {{"s", 1.0}, {"ms", 1e-3}}},
         {"impact_velocity_m_s", true, "m/s", {{"m/s", 1.0}}},
+        {"peak_force_rise_time_s", true, "s", {{"s", 1.0}, {"ms", 1e-3}}},
     };
     return list;
 }

@@ -150,16 +150,21 @@ double ModelTrack::predict_scalar(const MeasuredChannel& c) const {
     if (c.subject == "hic15") return r.hic15;
     const int s = body_->segment_index(c.component);
     if (s < 0) return kNan;
-    double first = INFINITY, peak = 0.0;
+    double first = INFINITY, peak = 0.0, peak_time = kNan;
     for (const ContactEvent& e : r.contacts) {
         // Contacts with the scene only: a segment touching another is not an impact.
         if (e.segment != c.component || body_->segment_index(e.other) >= 0) continue;
         first = std::min(first, e.t_first_s);
-        peak = std::max(peak, e.peak_force_N);
+        if (e.peak_force_N > peak) {
+            peak = e.peak_force_N;
+            peak_time = e.t_peak_s;
+        }
     }
     if (c.subject == "peak_force_N") return peak;
     if (!std::isfinite(first)) return kNan;  // never touched: no contact time or speed
     if (c.subject == "first_contact_time_s") return first;
+    // From the first touch to the largest force (a force plate's rise time).
+    if (c.subject == "peak_force_rise_time_s") return peak_time - first;
     if (c.subject == "impact_velocity_m_s") {
         // The last sample interval ending at or before the first contact.
         std::size_t k = 0;

@@ -10,9 +10,10 @@
 //  - force magnitudes on a segment: the sampled contact force, linearly;
 //    force components and forces on surfaces are not predicted;
 //  - scalars: head_peak_force_N, hic15 and, per segment, peak_force_N
-//    and first_contact_time_s (of its contacts with the scene's surfaces)
-//    and impact_velocity_m_s (its COM speed over the last sample interval
-//    before that first contact).
+//    and first_contact_time_s (of its contacts with the scene's surfaces),
+//    peak_force_rise_time_s (from that first contact to the time of its
+//    largest force) and impact_velocity_m_s (its COM speed over the last
+//    sample interval before that first contact).
 // After the end of a fall that came to rest the final pose holds; after
 // any other end (time limit, unstable) nothing is predicted. Times before
 // 0 are never predicted. Unpredicted values are NaN.
