@@ -213,16 +213,28 @@ Reconstruction reconstruct(const ReconstructionSpec& spec, const EvaluatorFactor
     Reconstruction out;
     out.threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-    std::vector<std::string> logs;
-    if (options.resume && !options.output_dir.empty()) {
-        logs.push_back(in_dir(options, "refine.jsonl"));
-        logs.push_back(in_dir(options, "numerical-checks.jsonl"));
+    // Logged outcomes answer a resumed run, one cache per evaluator: a
+    // hypothesis with a fix simulates another case, so the case's own log
+    // must not answer its points (nor its log the case's), even where the
+    // factor values coincide.
+    const bool resuming = options.resume && !options.output_dir.empty();
+    auto stem_of = [&](std::size_t i) { return "hypothesis-" + std::to_string(i + 1) + "-" + file_safe(spec.hypotheses[i].name); };
+    std::vector<std::string> main_logs;
+    if (resuming) {
+        main_logs.push_back(in_dir(options, "refine.jsonl"));
+        main_logs.push_back(in_dir(options, "numerical-checks.jsonl"));
         for (std::size_t i = 0; i < spec.hypotheses.size(); ++i)
-            logs.push_back(in_dir(options, "hypothesis-" + std::to_string(i + 1) + "-" + file_safe(spec.hypotheses[i].name) +
-                                               "-refine.jsonl"));
+            if (spec.hypotheses[i].fix.empty()) main_logs.push_back(in_dir(options, stem_of(i) + "-refine.jsonl"));
     }
-    const auto cache = read_logged_outcomes(logs);
-    const Counted main = counted(make_evaluator(nlohmann::json::object()), cache);
+    const Counted main = counted(make_evaluator(nlohmann::json::object()), read_logged_outcomes(main_logs));
+    std::vector<Counted> fixed_evaluators(spec.hypotheses.size());
+    for (std::size_t i = 0; i < spec.hypotheses.size(); ++i)
+        if (!spec.hypotheses[i].fix.empty()) {
+            std::vector<std::string> logs;
+            if (resuming)
+                logs = {in_dir(options, stem_of(i) + "-refine.jsonl"), in_dir(options, stem_of(i) + "-numerical-checks.jsonl")};
+            fixed_evaluators[i] = counted(make_evaluator(spec.hypotheses[i].fix), read_logged_outcomes(logs));
+        }
 
     search::SearchOptions search_options{out.threads, options.output_dir, options.resume, options.progress};
     out.search = search::run_search(spec.plan, main.evaluator, search_options);
@@ -240,13 +252,12 @@ Reconstruction reconstruct(const ReconstructionSpec& spec, const EvaluatorFactor
     int hypothesis_calls = 0;
     for (std::size_t i = 0; i < spec.hypotheses.size(); ++i) {
         const Hypothesis& h = spec.hypotheses[i];
-        const Counted evaluator = h.fix.empty() ? main : counted(make_evaluator(h.fix), cache);
+        const Counted& evaluator = h.fix.empty() ? main : fixed_evaluators[i];
         std::vector<EvaluatedTrial> own;
         out.hypotheses.push_back(
             run_hypothesis(i, h, spec, dropped, trials, evaluator.evaluator, options, out.threads, own, out.resumed));
         // A fix changes the case, so its trials are not conditions of the case's own unknowns.
         if (h.fix.empty()) consistent_pool.insert(consistent_pool.end(), own.begin(), own.end());
-        if (!h.fix.empty()) hypothesis_calls += evaluator.calls->load(), out.resumed += evaluator.hits->load();
     }
     // The overall best is the best condition of the case's own unknowns found
     // anywhere, a hypothesis' refinement included: reporting the staged
@@ -258,10 +269,14 @@ Reconstruction reconstruct(const ReconstructionSpec& spec, const EvaluatorFactor
     // The numerical checks: a handful of simulations, logged (one file,
     // written whole) so that a resumed run answers them from the log.
     if (!options.numerical_variants.empty()) {
-        std::string log;
-        const auto logged = [&](const TrialPoint& point, const std::vector<NumericalCheck>& checks) {
+        std::string log;  // the case's own checks; a hypothesis with a fix has its own file
+        std::vector<std::string> fixed_logs(spec.hypotheses.size());
+        const auto logged_to = [&](std::string& to, const TrialPoint& point, const std::vector<NumericalCheck>& checks) {
             for (const NumericalCheck& c : checks)
-                log += search::trial_line(search::TrialRecord{with_variant(point, c.variant), c.outcome}) + "\n";
+                to += search::trial_line(search::TrialRecord{with_variant(point, c.variant), c.outcome}) + "\n";
+        };
+        const auto logged = [&](const TrialPoint& point, const std::vector<NumericalCheck>& checks) {
+            logged_to(log, point, checks);
         };
         if (out.best) {
             out.numerical_checks =
@@ -271,18 +286,24 @@ Reconstruction reconstruct(const ReconstructionSpec& spec, const EvaluatorFactor
         for (std::size_t i = 0; i < out.hypotheses.size(); ++i) {
             HypothesisResult& h = out.hypotheses[i];
             if (!h.best) continue;
-            const Counted evaluator = h.has_fix ? counted(make_evaluator(spec.hypotheses[i].fix), cache) : main;
+            const Counted& evaluator = h.has_fix ? fixed_evaluators[i] : main;
             h.numerical_checks =
                 check_numerics(h.best->point, h.best_objective, options.numerical_variants, evaluator.evaluator);
-            logged(h.best->point, h.numerical_checks);
+            logged_to(h.has_fix ? fixed_logs[i] : log, h.best->point, h.numerical_checks);
             for (const NumericalCheck& c : h.numerical_checks) {
                 const bool supported = search::is_valid(c.outcome) && c.outcome.objective <= spec.tolerance_m;
                 h.verdict_robust = h.verdict_robust && supported == h.supported;
             }
-            if (h.has_fix) hypothesis_calls += evaluator.calls->load(), out.resumed += evaluator.hits->load();
         }
-        if (!options.output_dir.empty()) write_file_atomically(in_dir(options, "numerical-checks.jsonl"), log);
+        if (!options.output_dir.empty()) {
+            write_file_atomically(in_dir(options, "numerical-checks.jsonl"), log);
+            for (std::size_t i = 0; i < spec.hypotheses.size(); ++i)
+                if (!spec.hypotheses[i].fix.empty())
+                    write_file_atomically(in_dir(options, stem_of(i) + "-numerical-checks.jsonl"), fixed_logs[i]);
+        }
     }
+    for (const Counted& c : fixed_evaluators)
+        if (c.calls) hypothesis_calls += c.calls->load(), out.resumed += c.hits->load();
     out.evaluations = main.calls->load() + hypothesis_calls;
     out.resumed += main.hits->load();
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

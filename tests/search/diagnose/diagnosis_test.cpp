@@ -186,6 +186,7 @@ TEST(Diagnosis, IsDeterministicAcrossThreadCounts) {
     const json effect = {{"type", "joint_kelvin_voigt"}, {"joint", "right_knee"}, {"dof", "flexion"}, {"stiffness_Nm_per_deg", 4.0}};
     const test::HiddenData hidden = test::hidden_effect_data(case_json, effect, 31, false);
     DiagnoseOptions o = test_options({"joint_kelvin_voigt:right_knee/flexion", "joint_kelvin_voigt:left_knee/flexion"});
+    o.profile = true;  // its two sides run in parallel
     o.threads = 1;
     const std::string one = diagnosis_to_json(diagnose(case_json, "test", hidden.data, o)).dump();
     o.threads = 2;

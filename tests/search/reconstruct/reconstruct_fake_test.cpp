@@ -5,9 +5,11 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "reconstruct_test_support.hpp"
 #include "search/reconstruct/reconstruction_json.hpp"
+#include "search/results_file.hpp"
 #include "search/trial_outcome.hpp"
 
 namespace fallrecon::reconstruct {
@@ -215,6 +217,31 @@ TEST(ReconstructFake, ResumeAfterAKillGivesTheSameResultAndRecomputesNothing) {
     // A resume right after a complete run recomputes nothing at all.
     const Reconstruction again = run(p, 1, dir, true);
     EXPECT_EQ(again.evaluations, 0);
+}
+
+// A hypothesis with a fix simulates another case: on --resume the case's
+// own log must not answer its points. The case's refine log is given an
+// entry (objective 0) at the fixed hypothesis' best point; a shared cache
+// would hand that to the hypothesis.
+TEST(ReconstructFake, ResumeKeepsAFixedHypothesisApartFromTheCasesLog) {
+    const PreparedCase p = testing::prepared(testing::truth_case());
+    const std::string dir = testing::fresh_dir("fixed-apart");
+    const Reconstruction whole = run(p, 1, dir);
+    const HypothesisResult& jumped = hypothesis(whole, "jumped");
+    ASSERT_TRUE(jumped.has_fix);
+    ASSERT_TRUE(jumped.best.has_value());
+    ASSERT_GT(jumped.best_objective, 0.0);
+    search::TrialOutcome planted;
+    planted.objective = 0.0;
+    planted.status = search::kStatusOk;
+    {
+        std::ofstream log(std::filesystem::path(dir) / "refine.jsonl", std::ios::app);
+        log << search::trial_line(search::TrialRecord{jumped.best->point, planted}) << "\n";
+    }
+    const Reconstruction resumed = run(p, 1, dir, true);
+    EXPECT_EQ(hypothesis(resumed, "jumped").best_objective, jumped.best_objective);
+    EXPECT_EQ(comparable(resumed, p).dump(), comparable(whole, p).dump());
+    EXPECT_EQ(resumed.evaluations, 0);  // everything else still comes from the logs
 }
 
 TEST(ReconstructFake, KillDuringTheFirstStageResumes) {
