@@ -153,8 +153,20 @@ private:
     void apply_one(const ContactComplianceEffect& p) {
         if (!p.surface.empty()) {
             SurfaceMaterial& m = surface(p.surface).material;
+            // A value the surface's law does not use would change nothing, silently.
+            const bool cubic = m.law == ContactLawType::cubic;
+            if (cubic && (p.stiffness_N_per_m || p.damping_N_s_per_m))
+                fail(p.stiffness_N_per_m ? "stiffness_N_per_m" : "damping_N_s_per_m",
+                     "expected \"cubic_stiffness_N_per_m3\" / \"cubic_damping_s_per_m\": surface '" + p.surface +
+                         "' has the cubic contact law, which does not use the linear stiffness and damping");
+            if (!cubic && (p.cubic_stiffness_N_per_m3 || p.cubic_damping_s_per_m))
+                fail(p.cubic_stiffness_N_per_m3 ? "cubic_stiffness_N_per_m3" : "cubic_damping_s_per_m",
+                     "expected \"stiffness_N_per_m\" / \"damping_N_s_per_m\": surface '" + p.surface +
+                         "' has the linear spring-damper law");
             if (p.stiffness_N_per_m) m.stiffness_N_per_m = *p.stiffness_N_per_m;
             if (p.damping_N_s_per_m) m.damping_N_s_per_m = *p.damping_N_s_per_m;
+            if (p.cubic_stiffness_N_per_m3) m.cubic_stiffness_N_per_m3 = *p.cubic_stiffness_N_per_m3;
+            if (p.cubic_damping_s_per_m) m.cubic_damping_s_per_m = *p.cubic_damping_s_per_m;
             return;
         }
         for (std::size_t i = 0; i < p.segments.size(); ++i) {

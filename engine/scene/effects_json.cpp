@@ -230,7 +230,19 @@ EffectParameters read_compliance(EffectObject& e) {
     }
     out.stiffness_N_per_m = e.optional_number("stiffness_N_per_m");
     out.damping_N_s_per_m = e.optional_number("damping_N_s_per_m");
-    if (!out.stiffness_N_per_m && !out.damping_N_s_per_m) e.fail("\"stiffness_N_per_m\" and/or \"damping_N_s_per_m\"");
+    out.cubic_stiffness_N_per_m3 = e.optional_number("cubic_stiffness_N_per_m3");
+    out.cubic_damping_s_per_m = e.optional_number("cubic_damping_s_per_m");
+    const bool cubic = out.cubic_stiffness_N_per_m3 || out.cubic_damping_s_per_m;
+    if (cubic && out.surface.empty())
+        e.child(out.cubic_stiffness_N_per_m3 ? "cubic_stiffness_N_per_m3" : "cubic_damping_s_per_m")
+            .fail("a surface for the cubic law's values (soft tissue is a linear spring-damper)");
+    if (!out.stiffness_N_per_m && !out.damping_N_s_per_m && !cubic)
+        e.fail("\"stiffness_N_per_m\" and/or \"damping_N_s_per_m\" (or, for a surface with the cubic law, "
+               "\"cubic_stiffness_N_per_m3\" and/or \"cubic_damping_s_per_m\")");
+    if (out.cubic_stiffness_N_per_m3 && !(*out.cubic_stiffness_N_per_m3 > 0.0))
+        e.child("cubic_stiffness_N_per_m3").fail("a cubic contact stiffness > 0 N/m^3");
+    if (out.cubic_damping_s_per_m && !(*out.cubic_damping_s_per_m >= 0.0))
+        e.child("cubic_damping_s_per_m").fail("a cubic contact damping >= 0 s/m");
     if (out.stiffness_N_per_m && !(*out.stiffness_N_per_m > 0.0)) e.child("stiffness_N_per_m").fail("a contact stiffness > 0 N/m");
     if (out.damping_N_s_per_m && !(*out.damping_N_s_per_m > 0.0)) e.child("damping_N_s_per_m").fail("a contact damping > 0 N*s/m");
     return out;

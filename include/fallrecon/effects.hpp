@@ -57,6 +57,9 @@ struct ContactComplianceEffect {
     std::string surface;                // ... or the material of this surface
     std::optional<double> stiffness_N_per_m;
     std::optional<double> damping_N_s_per_m;
+    // A surface with the cubic law (F = k d^3 (1 + b dd/dt)) uses these, not the linear pair.
+    std::optional<double> cubic_stiffness_N_per_m3;
+    std::optional<double> cubic_damping_s_per_m;
 };
 struct SurfaceFrictionEffect {
     std::string surface;

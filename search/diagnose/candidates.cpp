@@ -136,12 +136,24 @@ Candidate make_candidate(const std::string& type, const std::string& location, c
         };
     } else if (type == "contact_compliance") {
         const Surface& s = find_surface(scene, location);
-        const double k0 = std::log10(s.material.stiffness_N_per_m);
-        c.parameters = {{"log10_stiffness_N_per_m", "log10 N/m", k0 - 2.0, k0 + 0.5, k0}};
         const std::string surface = s.name;
-        c.make_effect = [surface](const std::vector<double>& p) {
-            return json::array({json{{"type", "contact_compliance"}, {"surface", surface}, {"stiffness_N_per_m", std::pow(10.0, p[0])}}});
-        };
+        if (s.material.law == ContactLawType::cubic) {
+            // The cubic law's own stiffness: the linear one is not used on such a surface.
+            const double k0 = std::log10(s.material.cubic_stiffness_N_per_m3);
+            c.parameters = {{"log10_cubic_stiffness_N_per_m3", "log10 N/m^3", k0 - 2.0, k0 + 0.5, k0}};
+            c.make_effect = [surface](const std::vector<double>& p) {
+                return json::array({json{{"type", "contact_compliance"},
+                                         {"surface", surface},
+                                         {"cubic_stiffness_N_per_m3", std::pow(10.0, p[0])}}});
+            };
+        } else {
+            const double k0 = std::log10(s.material.stiffness_N_per_m);
+            c.parameters = {{"log10_stiffness_N_per_m", "log10 N/m", k0 - 2.0, k0 + 0.5, k0}};
+            c.make_effect = [surface](const std::vector<double>& p) {
+                return json::array(
+                    {json{{"type", "contact_compliance"}, {"surface", surface}, {"stiffness_N_per_m", std::pow(10.0, p[0])}}});
+            };
+        }
     } else if (type == "surface_friction") {
         const Surface& s = find_surface(scene, location);
         c.parameters = {{"friction", "1", 0.05, 1.5, clamp_to(s.material.friction, 0.05, 1.5)}};

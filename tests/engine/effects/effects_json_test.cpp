@@ -123,6 +123,10 @@ TEST(EffectsJson, RejectsBadEffectsWithTheirJsonPath) {
                              "/effects/0", "not both");
     test::expect_input_error(read(R"([{"type": "contact_compliance", "segments": ["head", 3], "stiffness_N_per_m": 1}])"),
                              "/effects/0/segments/1", "a segment name");
+    test::expect_input_error(read(R"([{"type": "contact_compliance", "segment": "head", "cubic_stiffness_N_per_m3": 1e9}])"),
+                             "/effects/0/cubic_stiffness_N_per_m3", "a surface for the cubic law");
+    test::expect_input_error(read(R"([{"type": "contact_compliance", "surface": "floor", "cubic_stiffness_N_per_m3": 0}])"),
+                             "/effects/0/cubic_stiffness_N_per_m3", "> 0 N/m^3");
     test::expect_input_error(read(R"([{"type": "initial_angular_velocity", "angular_velocity_deg_s": [0, 1]}])"),
                              "/effects/0/angular_velocity_deg_s", "3 numbers");
 }

@@ -89,6 +89,32 @@ TEST(StaticEffects, RangeTissueSurfaceFrictionContactOffAndAngularVelocity) {
     EXPECT_NEAR((t.initial.angular_velocity_rad_s - Vec3(0, -30 * kDeg, 0.1)).norm(), 0.0, 1e-12);
 }
 
+// On a surface with the cubic law the compliance effect sets the cubic
+// law's values; the linear pair, which that law does not use, is refused
+// (it would change nothing), and so are cubic values on a linear surface.
+TEST(StaticEffects, ContactComplianceOfACubicLawSurface) {
+    Scene scene = test::floor_scene();
+    scene.surfaces[0].material.law = ContactLawType::cubic;
+    scene.surfaces[0].material.cubic_stiffness_N_per_m3 = 3.5e9;
+    scene.surfaces[0].material.cubic_damping_s_per_m = 6.0;
+    const CaseTrial t = test::with_effects(
+        json::parse(R"([{"type": "contact_compliance", "surface": "floor", "cubic_stiffness_N_per_m3": 1.2e9}])"), android(), scene);
+    EXPECT_EQ(t.scene.surfaces[0].material.cubic_stiffness_N_per_m3, 1.2e9);
+    EXPECT_EQ(t.scene.surfaces[0].material.cubic_damping_s_per_m, 6.0);
+    test::expect_input_error(
+        [&] {
+            test::with_effects(json::parse(R"([{"type": "contact_compliance", "surface": "floor", "stiffness_N_per_m": 1e5}])"),
+                               android(), scene);
+        },
+        "/effects/0/stiffness_N_per_m", "has the cubic contact law");
+    test::expect_input_error(
+        [&] {
+            test::with_effects(json::parse(R"([{"type": "contact_compliance", "surface": "floor", "cubic_damping_s_per_m": 2}])"),
+                               android(), test::floor_scene());
+        },
+        "/effects/0/cubic_damping_s_per_m", "linear spring-damper law");
+}
+
 TEST(StaticEffects, TimeDependentEffectsBecomeDrivesWithResolvedDofs) {
     const CaseTrial t = test::with_effects(json::parse(R"([
         {"type": "push", "segment": "central_torso", "impulse_Ns": 30, "time_s": 0.4},
