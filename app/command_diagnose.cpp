@@ -137,6 +137,9 @@ int run_diagnose(const DiagnoseCommandOptions& options) {
                 std::cout << "  " << c["id"].get<std::string>()
                           << ": the profile met a lower training chi2 than the fit, which had stopped in a local minimum;"
                              " values from the profile\n";
+            if (!c.value("profiles_current", true))
+                std::cout << "  caution: the profile moved the fit a second time; the intervals are of the point before "
+                             "that move\n";
             for (const auto& p : c["parameters"]) {
                 std::cout << "  " << p["name"].get<std::string>() << " " << p["value"].get<double>() << " "
                           << p["unit"].get<std::string>();

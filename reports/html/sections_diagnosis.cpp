@@ -39,6 +39,7 @@ void named_causes(HtmlPage& page, const json& d) {
         for (const json& p : c.value("parameters", json::array())) {
             std::string notes;
             if (c.value("refit_by_profile", false)) notes += "moved by the profile from a local minimum; ";
+            if (!c.value("profiles_current", true)) notes += "moved again after the profiles: intervals of the point before; ";
             if (p.contains("profile")) {
                 const json& pr = p["profile"];
                 if (!pr.value("contiguous", true)) notes += "not contiguous; ";

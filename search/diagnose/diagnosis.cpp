@@ -82,8 +82,12 @@ Candidate with_earlier(const Candidate& earlier, const std::vector<double>& earl
     return c;
 }
 
-// Profile intervals of the named candidate's parameters (in parallel); when
-// a profile met a lower training chi2, the fit moves there and is rescored.
+// Profile intervals of the named candidate's parameters (in parallel). When
+// a profile meets a lower training chi2, the fit moves there and is
+// rescored; the other parameters' profiles, made around the old point, are
+// then made again around the new one (the moving parameter's own interval
+// already holds it). After a second move the intervals are of the point
+// before it: `profiles_current` says so.
 void profile_named(const RoundBase& base, const DataScorer& scorer, DiagnosisRound& round, const DiagnoseOptions& options,
                    int& simulations) {
     CandidateResult& named = round.ranked[*round.named];
@@ -93,26 +97,38 @@ void profile_named(const RoundBase& base, const DataScorer& scorer, DiagnosisRou
     const int in_model = base.parameters + static_cast<int>(k);
     const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(std::max(1, threads));
-    arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
-            round.profiles[j] = profile_interval(base.setup, scorer, named.candidate, named.fit, from + j, in_model,
-                                                 options.profile_options);
+    std::vector<char> todo(k, 1);
+    for (int pass = 0; pass < 2; ++pass) {
+        arena.execute([&] {
+            tbb::parallel_for(std::size_t{0}, k, [&](std::size_t j) {
+                if (!todo[j]) return;
+                round.profiles[j] = profile_interval(base.setup, scorer, named.candidate, named.fit, from + j, in_model,
+                                                     options.profile_options);
+            });
         });
-    });
-    const ProfilePoint* better = nullptr;
-    for (const ProfileInterval& p : round.profiles) {
-        simulations += p.simulations;
-        if (p.improved_fit && (!better || p.best.chi2_train < better->chi2_train)) better = &p.best;
+        std::optional<std::size_t> mover;
+        for (std::size_t j = 0; j < k; ++j) {
+            if (!todo[j]) continue;
+            const ProfileInterval& p = round.profiles[j];
+            simulations += p.simulations;
+            if (p.improved_fit && (!mover || p.best.chi2_train < round.profiles[*mover].best.chi2_train)) mover = j;
+        }
+        if (!mover) return;
+        if (!round.refit_by_profile) round.chi2_train_before_profile = named.fit.score.chi2_train;
+        round.refit_by_profile = true;
+        const ProfilePoint better = round.profiles[*mover].best;
+        named.fit.unknowns = better.unknowns;
+        named.fit.parameters = better.parameters;
+        named.fit.score = evaluate_fit(base.setup, scorer, named.fit.unknowns, &named.candidate, named.fit.parameters, true);
+        ++simulations;
+        named.fit.simulations += 1;
+        score_against(named, base, round.threshold_p, bic_of(base.fit.score, base.parameters));
+        if (pass == 1 || k == 1) {
+            round.profiles_current = pass == 0 || k == 1;
+            return;
+        }
+        for (std::size_t j = 0; j < k; ++j) todo[j] = j != *mover;
     }
-    if (!better) return;
-    round.refit_by_profile = true;
-    round.chi2_train_before_profile = named.fit.score.chi2_train;
-    named.fit.unknowns = better->unknowns;
-    named.fit.parameters = better->parameters;
-    named.fit.score = evaluate_fit(base.setup, scorer, named.fit.unknowns, &named.candidate, named.fit.parameters, true);
-    ++simulations;
-    named.fit.simulations += 1;
-    score_against(named, base, round.threshold_p, bic_of(base.fit.score, base.parameters));
 }
 
 DiagnosisRound run_round(const RoundBase& base, const DataScorer& scorer, const std::vector<Candidate>& candidates,
@@ -495,6 +511,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                     {"p_value", w.test.p_value},
                     {"delta_bic", w.delta_bic},
                     {"refit_by_profile", r.refit_by_profile},
+                    {"profiles_current", r.profiles_current},
                     {"chi2_train_before_profile", r.refit_by_profile ? json(r.chi2_train_before_profile) : json(nullptr)},
                     {"interval",
                      r.profiles.empty()

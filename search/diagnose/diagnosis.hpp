@@ -91,6 +91,7 @@ struct DiagnosisRound {
     // replaced by that point (the same minimisation, continued) and rescored.
     bool refit_by_profile = false;
     double chi2_train_before_profile = 0.0;
+    bool profiles_current = true;  // false: the fit moved again after the last profiles (they are of the point before)
 };
 
 struct Diagnosis {

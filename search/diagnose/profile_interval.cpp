@@ -112,11 +112,11 @@ private:
 std::vector<ProfilePoint> walk(const ProfileRefit& refit, const ProfilePoint& from, const std::vector<double>& values,
                                int& simulations) {
     std::vector<ProfilePoint> out;
-    const ProfilePoint* previous = &from;
+    ProfilePoint previous = from;  // a copy: out's storage moves as it grows
     for (double v : values) {
-        out.push_back(refit.at(v, *previous, simulations));
+        out.push_back(refit.at(v, previous, simulations));
         // A failed refit would carry nothing to the next value: keep warm-starting from the last good one.
-        if (std::isfinite(out.back().chi2_train)) previous = &out.back();
+        if (std::isfinite(out.back().chi2_train)) previous = out.back();
     }
     return out;
 }
