@@ -379,6 +379,13 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
                          std::to_string(w.held_out_gain) + ", p " + std::to_string(w.test.p_value) + ")";
         }
         d.verdict = "named: " + d.verdict;
+        if (d.ambiguous) {
+            // A later round could not tell its best candidates apart.
+            const DiagnosisRound& r = d.rounds.back();
+            std::string list = r.ranked.front().candidate.id;
+            for (const auto& t : r.indistinguishable) list += ", " + t.id;
+            d.verdict += "; then ambiguous: " + list + " explain the held-out data equally well";
+        }
     } else if (d.ambiguous) {
         const DiagnosisRound& r = d.rounds.back();
         std::string list = r.ranked.front().candidate.id;
