@@ -123,8 +123,9 @@ void profile_named(const RoundBase& base, const DataScorer& scorer, DiagnosisRou
         ++simulations;
         named.fit.simulations += 1;
         score_against(named, base, round.threshold_p, bic_of(base.fit.score, base.parameters));
-        if (pass == 1 || k == 1) {
-            round.profiles_current = pass == 0 || k == 1;
+        if (k == 1) return;  // the moving parameter's own interval holds the new point
+        if (pass == 1) {
+            round.profiles_current = false;
             return;
         }
         for (std::size_t j = 0; j < k; ++j) todo[j] = j != *mover;
@@ -268,6 +269,20 @@ json residual_statistics(const ResidualSummary& s, int top_windows) {
             {"channels", channels}};
 }
 
+// The last round's best and the candidates tied with it.
+std::vector<std::string> ambiguous_candidates(const Diagnosis& d) {
+    const DiagnosisRound& r = d.rounds.back();
+    std::vector<std::string> ids{r.ranked.front().candidate.id};
+    for (const auto& t : r.indistinguishable) ids.push_back(t.id);
+    return ids;
+}
+
+std::string joined(const std::vector<std::string>& ids) {
+    std::string out;
+    for (const std::string& id : ids) out += (out.empty() ? "" : ", ") + id;
+    return out;
+}
+
 }  // namespace
 
 Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, const MeasuredData& data,
@@ -379,18 +394,10 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
                          std::to_string(w.held_out_gain) + ", p " + std::to_string(w.test.p_value) + ")";
         }
         d.verdict = "named: " + d.verdict;
-        if (d.ambiguous) {
-            // A later round could not tell its best candidates apart.
-            const DiagnosisRound& r = d.rounds.back();
-            std::string list = r.ranked.front().candidate.id;
-            for (const auto& t : r.indistinguishable) list += ", " + t.id;
-            d.verdict += "; then ambiguous: " + list + " explain the held-out data equally well";
-        }
+        // A later round could not tell its best candidates apart.
+        if (d.ambiguous) d.verdict += "; then ambiguous: " + joined(ambiguous_candidates(d)) + " explain the held-out data equally well";
     } else if (d.ambiguous) {
-        const DiagnosisRound& r = d.rounds.back();
-        std::string list = r.ranked.front().candidate.id;
-        for (const auto& t : r.indistinguishable) list += ", " + t.id;
-        d.verdict = "ambiguous: " + list + " explain the held-out data equally well";
+        d.verdict = "ambiguous: " + joined(ambiguous_candidates(d)) + " explain the held-out data equally well";
     } else {
         // Nothing named is not "nothing wrong" when the baseline itself departs
         // (e.g. seed 004's peak hand force, 94.8 sigma above the measured one, in
@@ -533,12 +540,7 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
     for (std::size_t k = 1; k < d.named_rounds.size(); ++k) more.push_back(cause_json(k));
     out["additional_causes"] = more;
     out["ambiguous"] = d.ambiguous;
-    if (d.ambiguous) {
-        const DiagnosisRound& r = d.rounds.back();
-        json list = json::array({r.ranked.front().candidate.id});
-        for (const auto& t : r.indistinguishable) list.push_back(t.id);
-        out["ambiguous_candidates"] = list;
-    }
+    if (d.ambiguous) out["ambiguous_candidates"] = ambiguous_candidates(d);
     const double gain = d.baseline.score.chi2_held - d.final_fit.score.chi2_held;
     out["held_out_gain"] = gain;
     out["held_out_gain_fraction"] = d.baseline.score.chi2_held > 0.0 ? gain / d.baseline.score.chi2_held : 0.0;

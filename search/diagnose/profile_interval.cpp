@@ -197,7 +197,7 @@ ProfileInterval profile_interval(const FitSetup& setup, const DataScorer& scorer
     // Bisect each end between the outermost value inside and its outer neighbour.
     auto bisect_end = [&](int direction, int& simulations) {
         std::vector<ProfilePoint> added;
-        std::vector<ProfilePoint> sorted = points;
+        const std::vector<ProfilePoint>& sorted = points;  // by value; read only while both ends are bisected
         // The outermost value inside on this side: the largest for +1, the smallest for -1.
         int edge = -1;
         for (int i = 0; i < static_cast<int>(sorted.size()); ++i)

@@ -275,13 +275,10 @@ Reconstruction reconstruct(const ReconstructionSpec& spec, const EvaluatorFactor
             for (const NumericalCheck& c : checks)
                 to += search::trial_line(search::TrialRecord{with_variant(point, c.variant), c.outcome}) + "\n";
         };
-        const auto logged = [&](const TrialPoint& point, const std::vector<NumericalCheck>& checks) {
-            logged_to(log, point, checks);
-        };
         if (out.best) {
             out.numerical_checks =
                 check_numerics(out.best->point, out.best->outcome.objective, options.numerical_variants, main.evaluator);
-            logged(out.best->point, out.numerical_checks);
+            logged_to(log, out.best->point, out.numerical_checks);
         }
         for (std::size_t i = 0; i < out.hypotheses.size(); ++i) {
             HypothesisResult& h = out.hypotheses[i];
@@ -302,8 +299,7 @@ Reconstruction reconstruct(const ReconstructionSpec& spec, const EvaluatorFactor
                     write_file_atomically(in_dir(options, stem_of(i) + "-numerical-checks.jsonl"), fixed_logs[i]);
         }
     }
-    for (const Counted& c : fixed_evaluators)
-        if (c.calls) hypothesis_calls += c.calls->load(), out.resumed += c.hits->load();
+    for (const Counted& c : fixed_evaluators) hypothesis_calls += c.calls->load(), out.resumed += c.hits->load();
     out.evaluations = main.calls->load() + hypothesis_calls;
     out.resumed += main.hits->load();
     out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
