@@ -38,19 +38,21 @@ struct DiagnoseCommandOptions {
     bool quiet = false;
     std::string split = "channels";
     double alpha = 0.01;
-    int max_effects = 2;
+    int max_effects = diagnose::DiagnoseOptions{}.max_effects;
     std::vector<std::string> types;
     std::vector<std::string> locations;
     std::vector<std::string> only;
     bool no_inverse_dynamics = false;
     bool wald_only = false;
     int evaluations_per_parameter = 10;
+    int refit_top = diagnose::DiagnoseOptions{}.refit_top;
 };
 
 int run_diagnose(const DiagnoseCommandOptions& options) {
     if (!(options.alpha > 0.0 && options.alpha < 1.0)) throw InputError("--alpha", "", "a level in (0, 1)");
     if (options.max_effects < 1 || options.max_effects > 5) throw InputError("--max-effects", "", "1 to 5 effects");
     if (options.evaluations_per_parameter < 2) throw InputError("--evals", "", "at least 2 evaluations per parameter");
+    if (options.refit_top < 0) throw InputError("--refit-top", "", "a number of candidates >= 0 (0: refit every one)");
     for (const std::string& t : options.types) {
         const auto& known = diagnose::proposed_types();
         if (std::find(known.begin(), known.end(), t) == known.end()) {
@@ -68,6 +70,7 @@ int run_diagnose(const DiagnoseCommandOptions& options) {
     run.candidates.only = options.only;
     run.inverse_dynamics = !options.no_inverse_dynamics;
     run.profile = !options.wald_only;
+    run.refit_top = options.refit_top;
     run.fit.evaluations_per_parameter = options.evaluations_per_parameter;
     run.threads = options.threads;
 
@@ -122,17 +125,30 @@ int run_diagnose(const DiagnoseCommandOptions& options) {
             std::cout << "  " << text.get<std::string>() << "\n";
         }
         if (!d.rounds.empty()) {
-            std::cout << "candidates (round 1, by held-out gain):\n";
-            const auto& ranked = d.rounds.front().ranked;
+            const diagnose::DiagnosisRound& first = d.rounds.front();
+            const auto& ranked = first.ranked;
+            std::cout << "candidates (round 1, by held-out gain";
+            if (first.refit_top > 0) {
+                const auto refitted = std::count_if(ranked.begin(), ranked.end(), [](const auto& r) { return !r.fit.screened; });
+                std::cout << "; all " << ranked.size() << " screened, " << refitted << " refitted";
+            }
+            std::cout << "):\n";
             for (std::size_t i = 0; i < ranked.size() && i < 8; ++i)
                 std::cout << "  " << i + 1 << ". " << ranked[i].candidate.id << ": gain " << ranked[i].held_out_gain
-                          << ", p " << ranked[i].test.p_value << (ranked[i].significant ? " (significant)" : "") << "\n";
+                          << ", p " << ranked[i].test.p_value << (ranked[i].significant ? " (significant)" : "")
+                          << (ranked[i].fit.screened ? " [screened only]" : "") << "\n";
         }
         std::cout << d.verdict << "\n";
         std::vector<nlohmann::json> causes;
         if (!record["named_cause"].is_null()) causes.push_back(record["named_cause"]);
         for (const auto& c : record["additional_causes"]) causes.push_back(c);
         for (const auto& c : causes) {
+            if (!c["significant_if_autocorrelated"].get<bool>())
+                std::cout << "  caution: " << c["id"].get<std::string>() << "'s held-out residuals are serially correlated (rho "
+                          << c["held_out_autocorrelation"].get<double>() << "): read as "
+                          << c["effective_held_out_samples"].get<double>() << " independent samples instead of "
+                          << record["split"]["held_out_samples"].get<int>() << ", its gain has p "
+                          << c["p_value_autocorrelated"].get<double>() << ", not significant\n";
             if (c.value("refit_by_profile", false))
                 std::cout << "  " << c["id"].get<std::string>()
                           << ": the profile met a lower training chi2 than the fit, which had stopped in a local minimum;"
@@ -186,7 +202,7 @@ Runner register_diagnose_command(CLI::App& app) {
     command->add_option("--threads", options->threads, "Candidates refitted in parallel (default: all cores)");
     command->add_option("--split", options->split, "Held-out part: channels (default), blocks or later");
     command->add_option("--alpha", options->alpha, "Family-wise level of the test naming a cause (default 0.01)");
-    command->add_option("--max-effects", options->max_effects, "Effects named at most, by forward selection (default 2)");
+    command->add_option("--max-effects", options->max_effects, "Effects named at most: 2 or more looks for further effects by forward selection (default 1)");
     command->add_option("--types", options->types, "Only these effect types (repeatable)");
     command->add_option("--locations", options->locations, "Only these segments, joints or surfaces (repeatable)");
     command->add_option("--candidate", options->only,
@@ -199,6 +215,10 @@ Runner register_diagnose_command(CLI::App& app) {
                       "Do not propose candidates from inverse-dynamics residuals");
     command->add_option("--evals", options->evaluations_per_parameter,
                         "Refit budget: simulations per fitted value (default 10)");
+    command->add_option("--refit-top", options->refit_top,
+                        "With more candidates than this, screen each (its parameters, the unknowns held) and refit only "
+                        "this many, the best by training chi2, plus any screened one that then ranks first or ties "
+                        "(default 8; 0: refit every candidate)");
     command->add_option("--set", options->overrides, "Override a case value (repeatable), as for simulate");
     command->add_flag("--quiet,-q", options->quiet, "No progress and no summary");
     return [options] { return run_diagnose(*options); };

@@ -107,11 +107,23 @@ void diagnosis_section(HtmlPage& page, const json& d) {
                             number_cell(number(c, "held_out_gain"), 1, "held_out_gain"),
                             text_cell(c.contains("p_value") && c["p_value"].is_number() ? exact(c["p_value"].get<double>()) : "?"),
                             number_cell(number(c, "delta_bic"), 1), text_cell(c.value("significant", false) ? "yes" : "no"),
-                            text_cell(parameters)});
+                            text_cell(c.value("fit_stage", std::string("refitted"))), text_cell(parameters)});
         }
         if (rows.empty()) page.missing("candidates of this round");
-        else page.table({"rank", "candidate", "held-out gain", "p", "ΔBIC", "significant", "fitted"}, rows,
+        else page.table({"rank", "candidate", "held-out gain", "p", "ΔBIC", "significant", "fit", "fitted"}, rows,
                         "diagnosis-round-" + std::to_string(r + 1));
+        // What the candidates were scored against, and why (docs/diagnose.md, "Control refit").
+        for (const json& control : rounds[r].value("control_refits", json::array()))
+            page.paragraph("Control refit of the base from " + control.value("from_candidate", std::string("?")) +
+                           "'s fitted values without its effect: training chi2 " +
+                           shown(number(control, "chi2_train_before"), 1) + " → " + shown(number(control, "chi2_train"), 1) +
+                           (control.value("adopted", false) ? ", lower: the candidates are scored against it."
+                                                            : ", not lower: the base is kept."));
+        if (rounds[r].contains("refit_top") && rounds[r]["refit_top"].is_number())
+            page.paragraph("Every candidate was screened (its parameters, the unknowns held); " +
+                           shown(number(rounds[r], "candidates_refitted"), 0) + " were refitted (the " +
+                           shown(number(rounds[r], "refit_top"), 0) +
+                           " best by training chi2, and any screened one that then ranked first or tied with the first).");
     }
     if (rounds.empty()) page.missing("candidates (none were proposed)");
     const json plots = d.value("residual_plots", json::array());

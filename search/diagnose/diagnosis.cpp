@@ -27,6 +27,7 @@ struct RoundBase {
     FitSetup setup;
     FitResult fit;
     int parameters = 0;
+    const Candidate* candidate = nullptr;  // the effects named before, as one (fit.parameters are theirs); null in round 1
 };
 
 // Gains, F-test, BIC and significance of a candidate's fit against the round's baseline.
@@ -38,7 +39,7 @@ void score_against(CandidateResult& r, const RoundBase& base, double threshold_p
     } else {
         r.train_gain = base.fit.score.chi2_train - s.chi2_train;
         r.held_out_gain = base.fit.score.chi2_held - s.chi2_held;
-        r.test = held_out_f_test(r.held_out_gain, k, s.chi2_held, s.n_held);
+        r.test = held_out_f_test(r.held_out_gain, k, s.chi2_held, s.n_held, s.held_autocorrelation());
     }
     r.bic = bic_of(s, base.parameters + k);
     r.delta_bic = r.bic - base_bic;
@@ -132,40 +133,135 @@ void profile_named(const RoundBase& base, const DataScorer& scorer, DiagnosisRou
     }
 }
 
-DiagnosisRound run_round(const RoundBase& base, const DataScorer& scorer, const std::vector<Candidate>& candidates,
+// Staged refits (DiagnoseOptions::refit_top): every candidate's parameters
+// are screened with the unknowns held, the refit_top best by training chi2
+// are refitted; a screened-only candidate that then ranks first by held-out
+// gain, or is significant and tied with the first, is refitted too, until
+// none is. What a pruned candidate reports is its screen's best point: an
+// upper bound on its refitted chi2.
+std::vector<std::size_t> to_promote(const std::vector<CandidateResult>& results, const DiagnoseOptions& options) {
+    std::optional<std::size_t> best;
+    for (std::size_t i = 0; i < results.size(); ++i)
+        if (results[i].fit.score.valid && (!best || results[i].held_out_gain > results[*best].held_out_gain)) best = i;
+    std::vector<std::size_t> out;
+    if (!best) return out;
+    const CandidateResult& b = results[*best];
+    if (b.fit.screened) out.push_back(*best);
+    if (!b.significant) return out;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        const CandidateResult& r = results[i];
+        if (i == *best || !r.fit.screened || !r.significant) continue;
+        if (tie_test(b.fit.score.chi2_held, r.fit.score.chi2_held, b.fit.score.n_held, options.ambiguity_alpha).tied)
+            out.push_back(i);
+    }
+    return out;
+}
+
+// The round's base refitted from the best candidate's fitted unknowns (and
+// earlier effects' values), its own effect left out: when that alone lowers
+// the training chi2, the candidate's gain was partly a better fit of what
+// the base already had, and every candidate is scored against this control
+// instead. Measured on the 2 s stairwell fall with a knee spring hidden: in
+// round 2 an upper-arm mass scale of 1.08 was named (held-out gain 1.3e5,
+// p 0) while the spring it refitted with moved from 6.52 to 3.44 N m/deg.
+FitResult control_refit(const RoundBase& base, const DataScorer& scorer, const CandidateResult& best,
+                        const DiagnoseOptions& options) {
+    FitResult from;
+    from.unknowns = best.fit.unknowns;
+    from.parameters.assign(best.fit.parameters.begin(),
+                           best.fit.parameters.begin() + static_cast<std::ptrdiff_t>(best.prior_parameters));
+    return refine_fit(base.setup, scorer, base.candidate, from, options.fit);
+}
+
+DiagnosisRound run_round(RoundBase& base, const DataScorer& scorer, const std::vector<Candidate>& candidates,
                          std::size_t prior_parameters, const DiagnoseOptions& options, int& simulations, int round_index) {
     DiagnosisRound round;
     std::vector<CandidateResult> results(candidates.size());
     std::mutex progress_mutex;
     int done = 0;
-    auto work = [&](std::size_t i) {
-        CandidateResult& r = results[i];
-        r.candidate = candidates[i];
-        r.prior_parameters = prior_parameters;
-        r.fit = fit(base.setup, scorer, &r.candidate, base.fit.unknowns, options.fit);
-        if (options.progress) {
-            std::lock_guard<std::mutex> lock(progress_mutex);
-            ++done;
-            options.progress("round " + std::to_string(round_index + 1) + ": " + std::to_string(done) + "/" +
-                             std::to_string(candidates.size()) + " candidates (" + r.candidate.id + ")");
-        }
+    const bool staged = options.refit_top > 0 && candidates.size() > static_cast<std::size_t>(options.refit_top);
+    auto report = [&](const CandidateResult& r, const std::string& what, std::size_t of) {
+        if (!options.progress) return;
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++done;
+        options.progress("round " + std::to_string(round_index + 1) + ": " + std::to_string(done) + "/" +
+                         std::to_string(of) + " candidates " + what + " (" + r.candidate.id + ")");
     };
     const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(std::max(1, threads));
     arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) { work(i); });
+        tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
+            CandidateResult& r = results[i];
+            r.candidate = candidates[i];
+            r.prior_parameters = prior_parameters;
+            r.fit = staged ? screen_fit(base.setup, scorer, &r.candidate, base.fit.unknowns, options.fit)
+                           : fit(base.setup, scorer, &r.candidate, base.fit.unknowns, options.fit);
+            report(r, staged ? "screened" : "refitted", candidates.size());
+        });
     });
-    const double base_bic = bic_of(base.fit.score, base.parameters);
     const int m = std::max<int>(1, static_cast<int>(candidates.size()));
     round.threshold_p = options.alpha / m;
-    for (CandidateResult& r : results) {
-        simulations += r.fit.simulations;
-        score_against(r, base, round.threshold_p, base_bic);
+    auto score_all = [&] {
+        const double base_bic = bic_of(base.fit.score, base.parameters);
+        for (CandidateResult& r : results) score_against(r, base, round.threshold_p, base_bic);
+    };
+    score_all();
+    // Staged: the refit_top best by training chi2 (the held-out part plays no
+    // part in choosing them), then the promoted ones until none is left.
+    auto refit_staged = [&](std::vector<std::size_t> refit, bool first) {
+        while (!refit.empty()) {
+            done = 0;
+            arena.execute([&] {
+                tbb::parallel_for(std::size_t{0}, refit.size(), [&](std::size_t j) {
+                    CandidateResult& r = results[refit[j]];
+                    r.fit = refine_fit(base.setup, scorer, &r.candidate, r.fit, options.fit);
+                    report(r, first ? "refitted" : "refitted (promoted)", refit.size());
+                });
+            });
+            score_all();
+            first = false;
+            refit = to_promote(results, options);
+        }
+    };
+    if (staged) {
+        std::vector<std::size_t> order(results.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        auto train = [&](std::size_t i) {
+            const Score& s = results[i].fit.score;
+            return s.valid ? s.chi2_train : std::numeric_limits<double>::infinity();
+        };
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return train(a) < train(b); });
+        refit_staged(std::vector<std::size_t>(order.begin(), order.begin() + options.refit_top), true);
     }
+    // The control refit, from the best significant candidate; again from a
+    // new best should a promotion after it bring one (at most twice).
+    std::vector<std::size_t> controlled;
+    while (options.control_refit && controlled.size() < 2) {
+        std::optional<std::size_t> best;
+        for (std::size_t i = 0; i < results.size(); ++i)
+            if (results[i].fit.score.valid && (!best || results[i].held_out_gain > results[*best].held_out_gain)) best = i;
+        if (!best || !results[*best].significant ||
+            std::find(controlled.begin(), controlled.end(), *best) != controlled.end())
+            break;
+        controlled.push_back(*best);
+        FitResult control = control_refit(base, scorer, results[*best], options);
+        simulations += control.simulations;
+        DiagnosisRound::Control record{results[*best].candidate.id, base.fit.score.chi2_train, base.fit.score.chi2_held,
+                                       control.score.chi2_train, control.score.chi2_held, control.simulations, false};
+        record.adopted = control.score.valid && control.score.chi2_train < base.fit.score.chi2_train;
+        round.controls.push_back(record);
+        if (!record.adopted) break;
+        base.fit = std::move(control);
+        score_all();
+        if (staged) refit_staged(to_promote(results, options), false);
+    }
+    round.base_fit = base.fit;
+    for (const CandidateResult& r : results) simulations += r.fit.simulations;
     std::stable_sort(results.begin(), results.end(), [](const CandidateResult& a, const CandidateResult& b) {
         return a.held_out_gain > b.held_out_gain;
     });
     round.ranked = std::move(results);
+    round.refit_top = staged ? options.refit_top : 0;
     if (!round.ranked.empty() && round.ranked.front().significant) {
         const CandidateResult& best = round.ranked.front();
         for (std::size_t i = 1; i < round.ranked.size(); ++i) {
@@ -240,10 +336,14 @@ json candidate_json(const CandidateResult& r, int rank) {
             {"chi2_held_out", r.fit.score.chi2_held},
             {"f", r.test.f},
             {"p_value", r.test.p_value},
+            {"held_out_autocorrelation", r.test.autocorrelation},
+            {"effective_held_out_samples", r.test.effective_samples},
+            {"p_value_autocorrelated", r.test.p_value_autocorrelated},
             {"significant", r.significant},
             {"bic", r.bic},
             {"delta_bic", r.delta_bic},
             {"simulations", r.fit.simulations},
+            {"fit_stage", r.fit.screened ? "screened" : "refitted"},
             {"nlopt_status", r.fit.nlopt_status}};
 }
 
@@ -372,6 +472,7 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
         RoundBase next;
         next.setup = base.setup;
         next.fit = winner.fit;
+        next.candidate = &*named_so_far;
         next.parameters = base.parameters + static_cast<int>(winner.candidate.parameters.size() - prior);
         const std::string id = winner.candidate.id;
         candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
@@ -438,6 +539,9 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                 {"test",
                  {{"gain", "held-out chi2 of the baseline minus the candidate's"},
                   {"statistic", "F = (gain / k) / (candidate held-out chi2 / n_held_out), F(k, n - k) under no effect"},
+                  {"autocorrelated",
+                   "reported, not used to name: rho = lag-1 autocorrelation of the candidate's held-out residuals, "
+                   "v = (1 + rho) / (1 - rho), F / v against F(k, n / v - k)"},
                   {"alpha", d.alpha},
                   {"correction", "Bonferroni over the round's candidates"},
                   {"ambiguity", "tied when |chi2_a - chi2_b| / (chi2_best / n_held_out) < chi2(1) quantile at 1 - ambiguity_alpha"},
@@ -467,7 +571,24 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
         for (const auto& t : r.indistinguishable)
             tied.push_back({{"id", t.id}, {"scaled_chi2_difference", t.test.scaled_difference}, {"threshold", t.test.threshold},
                             {"vuong_z", t.vuong.z}, {"vuong_p", t.vuong.p_value}});
+        int refitted = 0;
+        for (const CandidateResult& c : r.ranked) refitted += c.fit.screened ? 0 : 1;
+        json controls = json::array();
+        for (const DiagnosisRound::Control& c : r.controls)
+            controls.push_back({{"from_candidate", c.from},
+                                {"chi2_train_before", c.chi2_train_before},
+                                {"chi2_held_out_before", c.chi2_held_before},
+                                {"chi2_train", c.chi2_train},
+                                {"chi2_held_out", c.chi2_held},
+                                {"simulations", c.simulations},
+                                {"adopted", c.adopted}});
         rounds.push_back({{"threshold_p", r.threshold_p},
+                          {"refit_top", r.refit_top > 0 ? json(r.refit_top) : json(nullptr)},
+                          {"candidates_refitted", refitted},
+                          {"control_refits", controls},
+                          {"base_unknowns", r.base_fit.unknowns},
+                          {"base_chi2_train", r.base_fit.score.chi2_train},
+                          {"base_chi2_held_out", r.base_fit.score.chi2_held},
                           {"named", r.named ? json(r.ranked[*r.named].candidate.id) : json(nullptr)},
                           {"indistinguishable_from_best", tied},
                           {"candidates", candidates}});
@@ -523,6 +644,11 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
                     {"held_out_gain", w.held_out_gain},
                     {"f", w.test.f},
                     {"p_value", w.test.p_value},
+                    {"threshold_p", r.threshold_p},
+                    {"held_out_autocorrelation", w.test.autocorrelation},
+                    {"effective_held_out_samples", w.test.effective_samples},
+                    {"p_value_autocorrelated", w.test.p_value_autocorrelated},
+                    {"significant_if_autocorrelated", w.test.p_value_autocorrelated < r.threshold_p},
                     {"delta_bic", w.delta_bic},
                     {"refit_by_profile", r.refit_by_profile},
                     {"profiles_current", r.profiles_current},
@@ -541,9 +667,11 @@ nlohmann::json diagnosis_to_json(const Diagnosis& d) {
     out["additional_causes"] = more;
     out["ambiguous"] = d.ambiguous;
     if (d.ambiguous) out["ambiguous_candidates"] = ambiguous_candidates(d);
-    const double gain = d.baseline.score.chi2_held - d.final_fit.score.chi2_held;
+    // Against round 1's base: the baseline, or its control refit when that was adopted.
+    const FitResult& base_fit = d.rounds.empty() ? d.baseline : d.rounds.front().base_fit;
+    const double gain = base_fit.score.chi2_held - d.final_fit.score.chi2_held;
     out["held_out_gain"] = gain;
-    out["held_out_gain_fraction"] = d.baseline.score.chi2_held > 0.0 ? gain / d.baseline.score.chi2_held : 0.0;
+    out["held_out_gain_fraction"] = base_fit.score.chi2_held > 0.0 ? gain / base_fit.score.chi2_held : 0.0;
     out["final"] = {{"chi2_train", d.final_fit.score.chi2_train},
                     {"chi2_held_out", d.final_fit.score.chi2_held},
                     {"residuals", residual_statistics(d.final_residuals, 12)}};

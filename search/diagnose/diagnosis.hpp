@@ -49,7 +49,18 @@ struct DiagnoseOptions {
     FitOptions fit;
     double alpha = 0.01;             // family-wise level of the F-test per round
     double ambiguity_alpha = 0.01;   // tie_test level
-    int max_effects = 2;             // greedy forward selection: effects named at most
+    // Effects named at most; 2 or more: greedy forward selection. 1 by
+    // default: on the 2 s stairwell fall with one spring hidden, a second
+    // round named an upper-arm mass scale that was not there (docs/diagnose.md, step 8).
+    int max_effects = 1;
+    // Staged refits: with more candidates than this in a round, every one is
+    // screened (its parameters, the unknowns held) and only this many, the
+    // best by training chi2, are refitted, plus any screened-only one that
+    // then ranks first by held-out gain or ties with the first; <= 0: all refitted.
+    int refit_top = 8;
+    // The round's base refitted from the best candidate's unknowns, its
+    // effect left out; adopted as the base when its training chi2 is lower.
+    bool control_refit = true;
     bool inverse_dynamics = true;    // propose from the inverse-dynamics residuals
     bool uncertainty = true;         // intervals of the named parameters
     bool profile = true;             // profile intervals (else Wald only)
@@ -77,7 +88,18 @@ struct CandidateResult {
 
 struct DiagnosisRound {
     std::vector<CandidateResult> ranked;   // by held-out gain, largest first
-    double threshold_p = 0.0;              // alpha / M
+    double threshold_p = 0.0;              // alpha / M (M: every candidate of the round, refitted or screened only)
+    int refit_top = 0;                     // staged: how many were refitted after the screen (0: all were)
+    // Control refits of the base from the best candidate's unknowns (diagnosis.cpp, control_refit).
+    struct Control {
+        std::string from;                  // the candidate whose unknowns it started from
+        double chi2_train_before = 0.0, chi2_held_before = 0.0;
+        double chi2_train = 0.0, chi2_held = 0.0;
+        int simulations = 0;
+        bool adopted = false;              // the base the candidates are scored against
+    };
+    std::vector<Control> controls;
+    FitResult base_fit;                    // what the candidates were scored against
     std::optional<std::size_t> named;      // index into ranked
     struct Tie {
         std::string id;

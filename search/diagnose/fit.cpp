@@ -102,10 +102,12 @@ Score DataScorer::score(const BodyModel& body, const SimulationResult& result, b
         std::vector<double> model;
         if (c.channel->kind == ChannelKind::scalar) model = {track.predict_scalar(*c.channel)};
         else model = track.predict(*c.channel, data_->markers, c.t);
+        double previous = std::numeric_limits<double>::quiet_NaN();  // the last held-out residual of this channel
         for (std::size_t i = 0; i < c.t.size(); ++i) {
             double r2 = kUnpredictedR2;
+            double r = std::numeric_limits<double>::quiet_NaN();
             if (std::isfinite(model[i])) {
-                const double r = (model[i] - c.value[i]) / c.channel->sigma;
+                r = (model[i] - c.value[i]) / c.channel->sigma;
                 r2 = r * r;
             } else {
                 ++out.unpredicted;
@@ -114,7 +116,13 @@ Score DataScorer::score(const BodyModel& body, const SimulationResult& result, b
                 out.chi2_held += r2;
                 ++out.n_held;
                 if (keep_held_samples) out.r2_held.push_back(r2);
+                if (std::isfinite(previous) && std::isfinite(r)) {
+                    out.held_lag1_product += previous * r;
+                    out.held_lag1_square += 0.5 * (previous * previous + r2);
+                }
+                previous = r;
             } else {
+                previous = std::numeric_limits<double>::quiet_NaN();
                 out.chi2_train += r2;
                 if (early_end_s > 0.0 && c.t[i] <= early_end_s) out.chi2_train_early += r2;
                 ++out.n_train;
@@ -122,6 +130,11 @@ Score DataScorer::score(const BodyModel& body, const SimulationResult& result, b
         }
     }
     return out;
+}
+
+double Score::held_autocorrelation() const {
+    if (!(held_lag1_square > 0.0)) return 0.0;
+    return std::clamp(held_lag1_product / held_lag1_square, 0.0, 0.999);
 }
 
 std::vector<CaseUnknown> read_case_unknowns(const nlohmann::json& case_json, const std::string& file) {
@@ -183,49 +196,110 @@ Score evaluate_fit(const FitSetup& setup, const DataScorer& scorer, const std::v
     return scorer.score(body, result, keep_held_samples, early_end_s);
 }
 
-FitResult fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate,
-              const std::vector<double>& unknown_start, const FitOptions& options) {
+namespace {
+
+// The varied values of a fit (the unknowns with a range, then the
+// candidate's parameters with one) as the search's factors, and the mapping
+// from a trial point back to unknowns and parameters.
+struct FitProblem {
+    const FitSetup* setup = nullptr;
+    const Candidate* candidate = nullptr;
+    std::vector<search::Factor> factors;
+
+    FitProblem(const FitSetup& s, const Candidate* c) : setup(&s), candidate(c) {
+        for (const CaseUnknown& u : s.unknowns)
+            if (u.max > u.min) factors.push_back({"unknown:" + u.name, u.path, u.min, u.max, 3});
+        if (c)
+            for (const CandidateParameter& p : c->parameters)
+                if (p.max > p.min) factors.push_back({"effect:" + p.name, p.name, p.min, p.max, 3});
+    }
+
+    // Values of a point: every factor by name, the rest as in `unknowns` and `parameters`.
+    void apply(const search::TrialPoint& point, std::vector<double>& unknowns, std::vector<double>& parameters) const {
+        for (const search::FactorValue& v : point.values) {
+            if (v.name.rfind("unknown:", 0) == 0) {
+                for (std::size_t i = 0; i < setup->unknowns.size(); ++i)
+                    if ("unknown:" + setup->unknowns[i].name == v.name) unknowns[i] = v.value;
+            } else if (candidate) {
+                for (std::size_t i = 0; i < candidate->parameters.size(); ++i)
+                    if ("effect:" + candidate->parameters[i].name == v.name) parameters[i] = v.value;
+            }
+        }
+    }
+
+    // The point of these values.
+    search::TrialPoint point_of(const std::vector<double>& unknowns, const std::vector<double>& parameters) const {
+        search::TrialPoint out;
+        for (const search::Factor& f : factors) {
+            double v = 0.0;
+            for (std::size_t i = 0; i < setup->unknowns.size(); ++i)
+                if ("unknown:" + setup->unknowns[i].name == f.name) v = unknowns[i];
+            if (candidate)
+                for (std::size_t i = 0; i < candidate->parameters.size(); ++i)
+                    if ("effect:" + candidate->parameters[i].name == f.name) v = parameters[i];
+            out.values.push_back({f.name, f.path, v, -1, false});
+        }
+        return out;
+    }
+};
+
+}  // namespace
+
+FitResult screen_fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate,
+                     const std::vector<double>& unknown_start, const FitOptions& options) {
     FitResult out;
     out.unknowns = unknown_start;
     if (candidate)
         for (const CandidateParameter& p : candidate->parameters) out.parameters.push_back(p.start);
-    std::vector<search::Factor> factors;
-    std::vector<double> starts;
-    for (std::size_t i = 0; i < setup.unknowns.size(); ++i) {
-        const CaseUnknown& u = setup.unknowns[i];
-        if (u.max > u.min) {
-            factors.push_back({"unknown:" + u.name, u.path, u.min, u.max, 3});
-            starts.push_back(out.unknowns[i]);
+    if (!candidate || candidate->parameters.empty()) return out;
+    const FitProblem problem(setup, candidate);
+    std::vector<search::Factor> screened;
+    for (const search::Factor& f : problem.factors)
+        if (f.name.rfind("effect:", 0) == 0) screened.push_back(f);
+    const double focus = candidate->focus_end_s;
+    auto objective = [&](const Score& s) { return focus > 0.0 ? s.chi2_train_early : s.chi2_train; };
+    // The start first: a screen point must beat it to move the start.
+    out.score = evaluate_fit(setup, scorer, out.unknowns, candidate, out.parameters, true, focus);
+    out.simulations = 1;
+    out.screened = true;
+    double best = out.score.valid ? objective(out.score) : std::numeric_limits<double>::infinity();
+    search::Design design;
+    if (screened.size() == 1) {
+        screened.front().levels = std::max(2, options.screen_levels);
+        design = search::full_factorial(screened);
+    } else if (!screened.empty()) {
+        design = search::sobol(screened, options.screen_points_per_parameter * static_cast<int>(screened.size()));
+    }
+    const std::vector<double> start_parameters = out.parameters;
+    for (const search::TrialPoint& point : design.points) {
+        std::vector<double> unknowns = out.unknowns, parameters = start_parameters;
+        problem.apply(point, unknowns, parameters);
+        ++out.simulations;
+        Score s = evaluate_fit(setup, scorer, unknowns, candidate, parameters, true, focus);
+        if (s.valid && objective(s) < best) {
+            best = objective(s);
+            out.parameters = parameters;
+            out.score = std::move(s);
         }
     }
-    if (candidate)
-        for (const CandidateParameter& p : candidate->parameters)
-            if (p.max > p.min) {
-                factors.push_back({"effect:" + p.name, p.name, p.min, p.max, 3});
-                starts.push_back(p.start);
-            }
+    out.nlopt_status = "screened only";
+    return out;
+}
+
+FitResult refine_fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate, const FitResult& from,
+                     const FitOptions& options) {
+    FitResult out = from;
+    out.screened = false;
+    out.nlopt_status = "not run";
+    const FitProblem problem(setup, candidate);
     std::atomic<int> simulations{0};
-    if (!factors.empty()) {
-        // Values of a point: every factor by name, the rest at their starts.
-        auto values_of = [&](const search::TrialPoint& point, std::vector<double>& unknowns, std::vector<double>& parameters) {
-            unknowns = out.unknowns;
-            parameters = out.parameters;
-            for (const search::FactorValue& v : point.values) {
-                if (v.name.rfind("unknown:", 0) == 0) {
-                    for (std::size_t i = 0; i < setup.unknowns.size(); ++i)
-                        if ("unknown:" + setup.unknowns[i].name == v.name) unknowns[i] = v.value;
-                } else if (candidate) {
-                    for (std::size_t i = 0; i < candidate->parameters.size(); ++i)
-                        if ("effect:" + candidate->parameters[i].name == v.name) parameters[i] = v.value;
-                }
-            }
-        };
+    if (!problem.factors.empty()) {
         const double focus = candidate ? candidate->focus_end_s : -1.0;
         bool early = focus > 0.0;  // the objective: the early training chi2, then all of it
         auto objective = [&](const Score& s) { return early ? s.chi2_train_early : s.chi2_train; };
         const search::TrialEvaluator evaluator = [&](const search::TrialPoint& point) {
-            std::vector<double> unknowns, parameters;
-            values_of(point, unknowns, parameters);
+            std::vector<double> unknowns = out.unknowns, parameters = out.parameters;
+            problem.apply(point, unknowns, parameters);
             ++simulations;
             const Score s = evaluate_fit(setup, scorer, unknowns, candidate, parameters, false, focus);
             search::TrialOutcome outcome;
@@ -233,85 +307,44 @@ FitResult fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* 
             outcome.objective = s.valid ? objective(s) : kInvalidObjective;
             return outcome;
         };
-        // Screening of the candidate's parameters, the unknowns at their starts.
-        if (candidate && !candidate->parameters.empty()) {
-            std::vector<search::Factor> screened;
-            for (const search::Factor& f : factors)
-                if (f.name.rfind("effect:", 0) == 0) screened.push_back(f);
-            search::Design design;
-            if (screened.size() == 1) {
-                screened.front().levels = std::max(2, options.screen_levels);
-                design = search::full_factorial(screened);
-            } else if (!screened.empty()) {
-                design = search::sobol(screened, options.screen_points_per_parameter * static_cast<int>(screened.size()));
-            }
-            double best = std::numeric_limits<double>::infinity();
-            {
-                ++simulations;
-                const Score s0 = evaluate_fit(setup, scorer, out.unknowns, candidate, out.parameters, false, focus);
-                if (s0.valid) best = objective(s0);
-            }
-            std::vector<double> best_parameters = out.parameters;
-            for (const search::TrialPoint& point : design.points) {
-                std::vector<double> unknowns, parameters;
-                values_of(point, unknowns, parameters);
-                ++simulations;
-                const Score s = evaluate_fit(setup, scorer, unknowns, candidate, parameters, false, focus);
-                if (s.valid && objective(s) < best) {
-                    best = objective(s);
-                    best_parameters = parameters;
-                }
-            }
-            out.parameters = best_parameters;
-            for (std::size_t j = 0, e = 0; j < factors.size(); ++j)
-                if (factors[j].name.rfind("effect:", 0) == 0) {
-                    while (e < candidate->parameters.size() && "effect:" + candidate->parameters[e].name != factors[j].name) ++e;
-                    if (e < candidate->parameters.size()) starts[j] = out.parameters[e];
-                }
-        }
-        search::TrialPoint start;
-        for (std::size_t j = 0; j < factors.size(); ++j)
-            start.values.push_back({factors[j].name, factors[j].path, starts[j], -1, false});
         search::RefineOptions refine_options;
         // BOBYQA needs two or more dimensions; the subplex method does one.
-        refine_options.algorithm = factors.size() >= 2 ? "LN_BOBYQA" : "LN_SBPLX";
+        refine_options.algorithm = problem.factors.size() >= 2 ? "LN_BOBYQA" : "LN_SBPLX";
         refine_options.max_evals = std::max(options.min_evaluations,
-                                            options.evaluations_per_parameter * static_cast<int>(factors.size()));
+                                            options.evaluations_per_parameter * static_cast<int>(problem.factors.size()));
         refine_options.xtol_abs = options.xtol;
         refine_options.ftol_rel = 1e-9;
         refine_options.initial_step = options.initial_step;
         refine_options.penalty = kInvalidObjective;
         refine_options.threads = 1;
-        const search::RefineResult refined = search::refine(factors, {}, {start}, evaluator, refine_options);
+        const search::RefineResult refined = search::refine(problem.factors, {}, {problem.point_of(out.unknowns, out.parameters)},
+                                                            evaluator, refine_options);
         if (!refined.starts.empty()) {
             const search::StartResult& best = refined.starts.front();
             out.nlopt_status = best.result_code;
-            if (std::isfinite(best.best_objective)) values_of(best.best_point, out.unknowns, out.parameters);
+            if (std::isfinite(best.best_objective)) problem.apply(best.best_point, out.unknowns, out.parameters);
         }
         if (early) {
             // Then the whole record, from the early fit, in small steps.
             early = false;
-            search::TrialPoint from;
-            for (const search::Factor& f : factors) {
-                double v = 0.0;
-                for (std::size_t i = 0; i < setup.unknowns.size(); ++i)
-                    if ("unknown:" + setup.unknowns[i].name == f.name) v = out.unknowns[i];
-                for (std::size_t i = 0; i < candidate->parameters.size(); ++i)
-                    if ("effect:" + candidate->parameters[i].name == f.name) v = out.parameters[i];
-                from.values.push_back({f.name, f.path, v, -1, false});
-            }
             refine_options.initial_step = 0.25 * options.initial_step;
-            const search::RefineResult full = search::refine(factors, {}, {from}, evaluator, refine_options);
+            const search::RefineResult full = search::refine(
+                problem.factors, {}, {problem.point_of(out.unknowns, out.parameters)}, evaluator, refine_options);
             if (!full.starts.empty() && std::isfinite(full.starts.front().best_objective)) {
                 out.nlopt_status = full.starts.front().result_code;
-                values_of(full.starts.front().best_point, out.unknowns, out.parameters);
+                problem.apply(full.starts.front().best_point, out.unknowns, out.parameters);
             }
         }
     }
     ++simulations;
     out.score = evaluate_fit(setup, scorer, out.unknowns, candidate, out.parameters, true);
-    out.simulations = simulations;
+    out.simulations = from.simulations + simulations;
     return out;
+}
+
+FitResult fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate,
+              const std::vector<double>& unknown_start, const FitOptions& options) {
+    return refine_fit(setup, scorer, candidate, screen_fit(setup, scorer, candidate, unknown_start, options), options);
 }
 
 }  // namespace fallrecon::diagnose

@@ -51,6 +51,12 @@ struct Score {
     int n_train = 0, n_held = 0;
     int unpredicted = 0;
     std::vector<double> r2_held;        // per held-out sample, in a fixed order
+    // Lag-1 products of the held-out normalised residuals, consecutive
+    // samples of a channel (both predicted): sum r_i r_i+1 and sum (r_i^2 + r_i+1^2) / 2.
+    double held_lag1_product = 0.0, held_lag1_square = 0.0;
+    // Their ratio, clamped to [0, 0.999]: about 0 for white noise, towards 1
+    // when what is left is a smooth misfit rather than noise.
+    double held_autocorrelation() const;
     double chi2_total() const { return chi2_train + chi2_held; }
     int n_total() const { return n_train + n_held; }
 };
@@ -118,6 +124,7 @@ struct FitResult {
     Score score;                            // at the fit, held-out samples kept
     int simulations = 0;
     std::string nlopt_status = "not run";
+    bool screened = false;                  // screen_fit's result: the screen's best point, not refined
 };
 
 // The case JSON of a fit's values: unknowns set, fixed effects and the candidate's effect appended.
@@ -132,9 +139,22 @@ Score evaluate_fit(const FitSetup& setup, const DataScorer& scorer, const std::v
                    const Candidate* candidate, const std::vector<double>& parameters, bool keep_held_samples,
                    double early_end_s = -1.0);
 
+// The first stage of fit(): the candidate's parameters screened, the
+// unknowns held at `unknown_start`; the result is the best screened point
+// (or the start), scored with its held-out samples (`screened` set). With
+// no candidate or no parameters: the start, unscored, no simulation.
+FitResult screen_fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate,
+                     const std::vector<double>& unknown_start, const FitOptions& options);
+
+// The second stage: NLopt over the unknowns and the parameters from a
+// screen_fit result, then the fitted point scored.
+FitResult refine_fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate, const FitResult& from,
+                     const FitOptions& options);
+
 // Minimises the training chi-square over the unknowns (from `unknown_start`)
 // and the candidate's parameters (from their starts); candidate null: the
 // unknowns only (the baseline). With nothing to vary, one evaluation.
+// refine_fit(screen_fit(...)).
 FitResult fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate,
               const std::vector<double>& unknown_start, const FitOptions& options);
 

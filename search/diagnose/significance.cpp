@@ -58,8 +58,16 @@ double f_upper_tail(double f, double d1, double d2) {
 
 double normal_two_sided(double z) { return std::erfc(std::fabs(z) / std::sqrt(2.0)); }
 
-FTest held_out_f_test(double gain, int k, double chi2_candidate, int n) {
+double variance_inflation(double rho) {
+    const double r = std::clamp(std::isfinite(rho) ? rho : 0.0, 0.0, 0.999);
+    return (1.0 + r) / (1.0 - r);
+}
+
+FTest held_out_f_test(double gain, int k, double chi2_candidate, int n, double rho) {
     FTest out;
+    out.autocorrelation = std::clamp(std::isfinite(rho) ? rho : 0.0, 0.0, 0.999);
+    out.variance_inflation = variance_inflation(rho);
+    out.effective_samples = n / out.variance_inflation;
     if (!(gain > 0.0) || k < 1 || n <= k || !(chi2_candidate > 0.0)) return out;
     // The noise left, in units of the channels' sigma, at least 1: held-out
     // channels that the model follows more closely than their sigma (a
@@ -67,6 +75,8 @@ FTest held_out_f_test(double gain, int k, double chi2_candidate, int n) {
     // shoulder, measured) would otherwise make a negligible gain look significant.
     out.f = (gain / k) / std::max(1.0, chi2_candidate / n);
     out.p_value = f_upper_tail(out.f, k, n - k);
+    out.p_value_autocorrelated =
+        f_upper_tail(out.f / out.variance_inflation, k, std::max(1.0, out.effective_samples - k));
     return out;
 }
 

@@ -17,14 +17,30 @@ double f_upper_tail(double f, double d1, double d2);
 // Two-sided normal tail P(|Z| > |z|).
 double normal_two_sided(double z);
 
+// Serially correlated residuals are fewer independent samples: with lag-1
+// autocorrelation rho of what is left (an AR(1) reading), n samples weigh
+// as n / v, v = (1 + rho) / (1 - rho), and a sum of them varies v times as
+// much as for white noise. White noise gives v about 1, a smooth misfit
+// (rho near 1) a large v. The naming uses the test on independent samples;
+// the corrected one is reported beside it, as a caution: on seed 001's
+// polynomial angle histories (34 held-out samples, rho 0.978) it gives
+// p 0.45 where the independent test gives p 0, and on the 2 s stairwell
+// fall (rho 0.37-0.88) it changes no decision (measured; docs/diagnose.md).
+double variance_inflation(double rho);
+
 struct FTest {
     double f = 0.0;        // (gain / k) / max(1, chi2_candidate / n)
     double p_value = 1.0;  // P(F(k, n - k) > f)
+    double autocorrelation = 0.0;        // rho of the candidate's held-out residuals
+    double variance_inflation = 1.0;     // v
+    double effective_samples = 0.0;      // n / v
+    double p_value_autocorrelated = 1.0; // P(F(k, n / v - k) > f / v)
 };
 
 // gain = chi2_baseline - chi2_candidate on the held-out samples, k the
-// candidate's extra parameters, n the held-out samples. A gain <= 0 gives p = 1.
-FTest held_out_f_test(double gain, int k, double chi2_candidate, int n);
+// candidate's extra parameters, n the held-out samples, rho the lag-1
+// autocorrelation of the candidate's held-out residuals. A gain <= 0 gives p = 1.
+FTest held_out_f_test(double gain, int k, double chi2_candidate, int n, double rho = 0.0);
 
 // Upper quantile of the chi-square distribution with one degree of freedom: P(X > q) = p.
 double chi2_1_quantile(double p);

@@ -64,7 +64,7 @@ TEST(DiagnoseCommand, NamesAHiddenKneeSpringAndWritesAnExtendedCaseThatSimulates
     const std::string data = " --data " + (dir / "data" / "trajectory.csv").string();
     ASSERT_EQ(run("diagnose " + c.string() + data +
                       " --candidate joint_kelvin_voigt:left_knee/flexion --candidate joint_kelvin_voigt:right_knee/flexion"
-                      " --no-inverse-dynamics --max-effects 1 --evals 8 --threads 1 --quiet --out " +
+                      " --no-inverse-dynamics --max-effects 1 --evals 8 --refit-top 1 --threads 1 --quiet --out " +
                       (dir / "out").string(),
                   &output),
               0)
@@ -75,6 +75,11 @@ TEST(DiagnoseCommand, NamesAHiddenKneeSpringAndWritesAnExtendedCaseThatSimulates
     EXPECT_NEAR(d["named_cause"]["parameters"][0]["value"].get<double>(), 5.0, 0.75);
     EXPECT_GT(d.at("held_out_gain").get<double>(), 0.0);
     EXPECT_EQ(d["rounds"][0]["candidates"].size(), 2u);
+    // --refit-top 1: both screened, the named one refitted, the other not (unless promoted).
+    EXPECT_EQ(d["rounds"][0]["refit_top"], 1);
+    EXPECT_EQ(d["rounds"][0]["candidates"][0]["fit_stage"], "refitted");
+    EXPECT_EQ(d["rounds"][0]["candidates_refitted"].get<int>(),
+              d["rounds"][0]["candidates"][1]["fit_stage"] == "refitted" ? 2 : 1);
     EXPECT_TRUE(d["baseline"]["residuals"]["where_and_when"].is_array());
     // The report: the ranking table with both candidates and the residual plots.
     std::ifstream report_file(dir / "out" / "report.html");
@@ -82,6 +87,7 @@ TEST(DiagnoseCommand, NamesAHiddenKneeSpringAndWritesAnExtendedCaseThatSimulates
     EXPECT_NE(report.find("id=\"diagnosis-round-1\""), std::string::npos);
     EXPECT_NE(report.find("joint_kelvin_voigt:right_knee/flexion"), std::string::npos);
     EXPECT_NE(report.find("<svg"), std::string::npos);
+    EXPECT_NE(report.find("Every candidate was screened"), std::string::npos);
     // The named cause's profile interval: in the JSON (holding the fitted value) and in the report's table.
     const nlohmann::json& q = d["named_cause"]["parameters"][0];
     ASSERT_TRUE(q.at("ci95").is_array());
@@ -109,6 +115,8 @@ TEST(DiagnoseCommand, BadInputExitsTwoAndWritesNothing) {
     EXPECT_EQ(run("diagnose " + c.string() + data + " --split sideways", &output), 2) << output;
     EXPECT_NE(output.find("--split"), std::string::npos) << output;
     EXPECT_EQ(run("diagnose " + c.string() + data + " --types gravity", &output), 2) << output;
+    EXPECT_EQ(run("diagnose " + c.string() + data + " --refit-top -1", &output), 2) << output;
+    EXPECT_NE(output.find("--refit-top"), std::string::npos) << output;
     EXPECT_EQ(run("diagnose " + c.string() + " --data " + (dir / "none.csv").string() + " --out " + (dir / "out").string(),
                   &output),
               2)

@@ -5,7 +5,9 @@
 # effects at two magnitudes and SEEDS seeds, plus NULLS noise-only
 # datasets, diagnosed against one fixed candidate list (the catalogue at
 # the fall's plausible places). Prints one line per dataset and the
-# matrix hidden -> named. Usage:
+# matrix hidden -> named. With CATALOGUE=all in the environment, every
+# candidate the diagnosis proposes instead (its staged refits then prune).
+# Usage:
 #   tests/bench/diagnose_confusion.sh FALLRECON_BINARY WORK_DIR [SEEDS=4] [NULLS=10] [THREADS=2]
 set -euo pipefail
 bin=$1; work=$2; seeds=${3:-4}; nulls=${4:-10}; threads=${5:-2}
@@ -21,6 +23,7 @@ JSON
 candidates="--candidate push:central_torso --candidate joint_kelvin_voigt:right_knee/flexion
  --candidate joint_kelvin_voigt:left_knee/flexion --candidate contact_compliance:floor --candidate surface_friction:floor
  --candidate segment_inertia:left_upper_arm --candidate segment_inertia:right_upper_arm"
+if [ "${CATALOGUE:-}" = all ]; then candidates=""; fi
 declare -A effects=(
   [push:central_torso/1]='{"type":"push","segment":"central_torso","direction":[0,1,0],"impulse_Ns":15,"time_s":0.3}'
   [push:central_torso/2]='{"type":"push","segment":"central_torso","direction":[1,1,0],"impulse_Ns":30,"time_s":0.25}'

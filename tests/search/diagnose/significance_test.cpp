@@ -36,6 +36,22 @@ TEST(Significance, HeldOutFTestIsOneWithoutGain) {
     EXPECT_NEAR(held_out_f_test(40.0, 2, 1.0, 1000).f, 20.0, 1e-12);
 }
 
+TEST(Significance, AutocorrelatedResidualsWeighAsFewerSamples) {
+    EXPECT_DOUBLE_EQ(variance_inflation(0.0), 1.0);
+    EXPECT_DOUBLE_EQ(variance_inflation(0.5), 3.0);
+    EXPECT_DOUBLE_EQ(variance_inflation(-0.3), 1.0);  // anticorrelation is not credited
+    EXPECT_NEAR(variance_inflation(1.0), 1999.0, 1e-9);  // clamped at rho 0.999
+    const FTest white = held_out_f_test(40.0, 2, 1000.0, 1000, 0.0);
+    EXPECT_DOUBLE_EQ(white.p_value_autocorrelated, white.p_value);
+    EXPECT_DOUBLE_EQ(white.effective_samples, 1000.0);
+    // rho 0.9: v = 19, 1000 samples weigh as 52.6 and F = 20 reads as 1.05.
+    const FTest smooth = held_out_f_test(40.0, 2, 1000.0, 1000, 0.9);
+    EXPECT_DOUBLE_EQ(smooth.p_value, white.p_value);  // the naming's test is unchanged
+    EXPECT_NEAR(smooth.effective_samples, 1000.0 / 19.0, 1e-9);
+    EXPECT_NEAR(smooth.p_value_autocorrelated, f_upper_tail(20.0 / 19.0, 2, 1000.0 / 19.0 - 2), 1e-12);
+    EXPECT_GT(smooth.p_value_autocorrelated, 0.3);
+}
+
 TEST(Significance, Chi2QuantileAndTie) {
     EXPECT_NEAR(chi2_1_quantile(0.05), 1.959964 * 1.959964, 1e-4);
     EXPECT_NEAR(chi2_1_quantile(0.01), 6.6349, 1e-3);
