@@ -40,6 +40,11 @@ void named_causes(HtmlPage& page, const json& d) {
             std::string notes;
             if (c.value("refit_by_profile", false)) notes += "moved by the profile from a local minimum; ";
             if (!c.value("profiles_current", true)) notes += "moved again after the profiles: intervals of the point before; ";
+            if (!c.value("significant_if_autocorrelated", true))
+                notes += "not significant if its serially correlated held-out residuals (rho " +
+                         shown(number(c, "held_out_autocorrelation"), 3) + ") are weighed as " +
+                         shown(number(c, "effective_held_out_samples"), 1) + " independent samples (p " +
+                         shown(number(c, "p_value_autocorrelated"), 3) + "); ";
             if (p.contains("profile")) {
                 const json& pr = p["profile"];
                 if (!pr.value("contiguous", true)) notes += "not contiguous; ";

@@ -161,9 +161,11 @@ std::vector<std::size_t> to_promote(const std::vector<CandidateResult>& results,
 // earlier effects' values), its own effect left out: when that alone lowers
 // the training chi2, the candidate's gain was partly a better fit of what
 // the base already had, and every candidate is scored against this control
-// instead. Measured on the 2 s stairwell fall with a knee spring hidden: in
-// round 2 an upper-arm mass scale of 1.08 was named (held-out gain 1.3e5,
-// p 0) while the spring it refitted with moved from 6.52 to 3.44 N m/deg.
+// instead. diagnosis_stages_test.cpp: a wall's friction the fall never
+// reaches gained 3.7e6 of held-out chi2 over a short baseline fit of the
+// push speed, and 0 against the control. On the 2 s stairwell fall it cut a
+// second round's upper-arm mass scale from a gain of 1.3e5 to 4.6e4, not
+// enough to stop it being named (docs/diagnose.md, step 8).
 FitResult control_refit(const RoundBase& base, const DataScorer& scorer, const CandidateResult& best,
                         const DiagnoseOptions& options) {
     FitResult from;

@@ -282,6 +282,49 @@ FitResult screen_fit(const FitSetup& setup, const DataScorer& scorer, const Cand
             out.score = std::move(s);
         }
     }
+    // The polish: a short local search in the effect's parameters alone
+    // from the screen's best, the unknowns still held. The screen's grid
+    // is coarse: a knee spring of 0.6 N m/deg on seed 001's subject 1 lies
+    // between its levels 0 and 2.5, both worse than none, and the screen
+    // alone left it at "no effect" (measured).
+    if (!screened.empty()) {
+        const search::TrialPoint from = [&] {
+            search::TrialPoint p;
+            for (const search::Factor& f : screened) {
+                double v = 0.0;
+                for (std::size_t i = 0; i < candidate->parameters.size(); ++i)
+                    if ("effect:" + candidate->parameters[i].name == f.name) v = out.parameters[i];
+                p.values.push_back({f.name, f.path, v, -1, false});
+            }
+            return p;
+        }();
+        const std::vector<double> polish_start = out.parameters;
+        const search::TrialEvaluator evaluator = [&](const search::TrialPoint& point) {
+            std::vector<double> unknowns = out.unknowns, parameters = polish_start;
+            problem.apply(point, unknowns, parameters);
+            ++out.simulations;
+            Score s = evaluate_fit(setup, scorer, unknowns, candidate, parameters, true, focus);
+            search::TrialOutcome outcome;
+            outcome.status = s.valid ? search::kStatusOk : s.status;
+            outcome.objective = s.valid ? objective(s) : kInvalidObjective;
+            if (s.valid && objective(s) < best) {  // sequential: threads = 1
+                best = objective(s);
+                out.parameters = parameters;
+                out.score = std::move(s);
+            }
+            return outcome;
+        };
+        search::RefineOptions polish;
+        polish.algorithm = "LN_SBPLX";
+        polish.max_evals = std::max(options.polish_min_evaluations,
+                                    options.polish_evaluations_per_parameter * static_cast<int>(screened.size()));
+        polish.xtol_abs = options.xtol;
+        polish.ftol_rel = 1e-9;
+        polish.initial_step = options.initial_step;
+        polish.penalty = kInvalidObjective;
+        polish.threads = 1;
+        search::refine(screened, {}, {from}, evaluator, polish);
+    }
     out.nlopt_status = "screened only";
     return out;
 }

@@ -112,6 +112,11 @@ struct FitSetup {
 struct FitOptions {
     int screen_levels = 7;
     int screen_points_per_parameter = 6;
+    // Then a local search (subplex) in the candidate's parameters alone from
+    // the screen's best, the unknowns still held: this many evaluations per
+    // parameter, at least polish_min_evaluations.
+    int polish_evaluations_per_parameter = 3;
+    int polish_min_evaluations = 5;
     int evaluations_per_parameter = 10;     // NLopt budget: this many per varied value, at least min_evaluations
     int min_evaluations = 12;
     double xtol = 1e-3;                     // normalised
@@ -139,10 +144,11 @@ Score evaluate_fit(const FitSetup& setup, const DataScorer& scorer, const std::v
                    const Candidate* candidate, const std::vector<double>& parameters, bool keep_held_samples,
                    double early_end_s = -1.0);
 
-// The first stage of fit(): the candidate's parameters screened, the
-// unknowns held at `unknown_start`; the result is the best screened point
-// (or the start), scored with its held-out samples (`screened` set). With
-// no candidate or no parameters: the start, unscored, no simulation.
+// The first stage of fit(): the candidate's parameters screened and then
+// polished locally, the unknowns held at `unknown_start`; the result is the
+// best point met (or the start), scored with its held-out samples
+// (`screened` set). With no candidate or no parameters: the start,
+// unscored, no simulation.
 FitResult screen_fit(const FitSetup& setup, const DataScorer& scorer, const Candidate* candidate,
                      const std::vector<double>& unknown_start, const FitOptions& options);
 

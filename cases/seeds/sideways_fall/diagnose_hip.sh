@@ -9,7 +9,8 @@
 #   sh cases/seeds/sideways_fall/diagnose_hip.sh OUT_DIR [FALLRECON] [diagnose options...]
 #
 # Writes OUT_DIR/subject_N/diagnosis.json and extended_case.json. Without
-# options every candidate diagnose proposes is refitted; the CI test
+# options every candidate diagnose proposes is screened and the 8 best are
+# refitted (README.md, "diagnose", passes --max-effects 2); the CI test
 # (tests/app/diagnose_seeds_sideways_test.cpp) passes a short --candidate list.
 set -e
 HERE=$(cd "$(dirname "$0")" && pwd)

@@ -73,7 +73,8 @@ TEST(StagedRefits, NameWhatRefittingEveryCandidateNamesWithTheSameFit) {
     EXPECT_TRUE(pruned.fit.screened);
     EXPECT_TRUE(pruned.fit.score.valid);
     EXPECT_GT(pruned.fit.score.n_held, 0);
-    EXPECT_EQ(pruned.fit.simulations, 1 + 5);  // its start and the 5 screen levels
+    EXPECT_GE(pruned.fit.simulations, 1 + 5 + 1);  // its start, the 5 screen levels and the polish (at most 5)
+    EXPECT_LE(pruned.fit.simulations, 1 + 5 + 5);
     // Its screened chi2 bounds its refitted one from above (training part).
     EXPECT_GE(pruned.fit.score.chi2_train, by_id(all.rounds[0], "surface_friction:floor").fit.score.chi2_train);
     std::printf("MEASURED staged: %d simulations against %d refitting all 4\n", staged.simulations, all.simulations);

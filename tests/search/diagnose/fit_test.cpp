@@ -1,6 +1,7 @@
 // Scoring and fitting a case against measured data (fit.cpp): the held-out
 // residuals' autocorrelation tells noise from a smooth misfit; the screen
-// holds the unknowns and keeps the held-out samples; the refit continues it.
+// holds the unknowns, polishes the effect's parameters and keeps the
+// held-out samples; the refit continues it.
 
 #include <cmath>
 #include <cstdio>
@@ -62,7 +63,8 @@ TEST(Fit, TheScreenHoldsTheUnknownsAndTheRefitContinuesIt) {
     const FitResult screened = screen_fit(s.fit, scorer, &knee, start, o);
     EXPECT_TRUE(screened.screened);
     EXPECT_EQ(screened.unknowns, start);
-    EXPECT_EQ(screened.simulations, 1 + 5);
+    EXPECT_GE(screened.simulations, 1 + 5 + 1);  // the start, 5 levels, then the polish (at most 5)
+    EXPECT_LE(screened.simulations, 1 + 5 + 5);
     EXPECT_GT(screened.score.n_held, 0);
     EXPECT_EQ(screened.score.r2_held.size(), static_cast<std::size_t>(screened.score.n_held));
     const FitResult refined = refine_fit(s.fit, scorer, &knee, screened, o);
