@@ -88,11 +88,7 @@ TEST(StagedRefits, NameWhatRefittingEveryCandidateNamesWithTheSameFit) {
 // and refitted, and the ambiguity is reported.
 TEST(StagedRefits, PromoteAScreenedCandidateTiedWithTheBest) {
     const json case_json = test::diagnosis_test_case();
-    const json effect = {{"type", "segment_inertia"}, {"segment", "left_upper_arm"}, {"mass_scale", 2.0}};
-    const test::HiddenData hidden = test::hidden_effect_data(case_json, effect, 21);
-    const MeasuredData midline =
-        test::only_channels(hidden.data, {"head", "neck", "upper_torso", "central_torso", "lower_torso"}, {0, 2});
-    const Diagnosis d = diagnose(case_json, "test", midline,
+    const Diagnosis d = diagnose(case_json, "test", test::confounded_arm_data(case_json),
                                  options_for({"segment_inertia:left_upper_arm", "segment_inertia:right_upper_arm"}, 1));
     EXPECT_TRUE(d.ambiguous) << d.verdict;
     EXPECT_EQ(named_cause(d), nullptr);

@@ -70,4 +70,13 @@ inline MeasuredData only_channels(const MeasuredData& data, const std::vector<st
     return out;
 }
 
+// A pair the data cannot tell apart: a left upper arm x 2.0 seen only
+// through the x and z of the midline segments, which the body's mirror
+// symmetry makes the same for a heavier right arm.
+inline MeasuredData confounded_arm_data(const nlohmann::json& case_json) {
+    const nlohmann::json effect = {{"type", "segment_inertia"}, {"segment", "left_upper_arm"}, {"mass_scale", 2.0}};
+    const HiddenData hidden = hidden_effect_data(case_json, effect, 21);
+    return only_channels(hidden.data, {"head", "neck", "upper_torso", "central_torso", "lower_torso"}, {0, 2});
+}
+
 }  // namespace fallrecon::test
