@@ -138,6 +138,12 @@ int run_diagnose(const DiagnoseCommandOptions& options) {
                           << ", p " << ranked[i].test.p_value << (ranked[i].significant ? " (significant)" : "")
                           << (ranked[i].fit.screened ? " [screened only]" : "") << "\n";
         }
+        for (std::size_t r = 0; r < d.rounds.size(); ++r)
+            for (const auto& c : d.rounds[r].controls)
+                if (c.adopted)
+                    std::cout << "round " << r + 1 << ": the base refitted from " << c.from
+                              << "'s values without its effect fits better (training chi2 " << c.chi2_train_before
+                              << " -> " << c.chi2_train << "); its candidates are scored against that control\n";
         std::cout << d.verdict << "\n";
         std::vector<nlohmann::json> causes;
         if (!record["named_cause"].is_null()) causes.push_back(record["named_cause"]);

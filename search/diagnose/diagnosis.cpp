@@ -465,7 +465,10 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
             round.parameters = parameter_estimates(base, scorer, round.ranked[*round.named], d.simulations);
         }
         d.rounds.push_back(std::move(round));
-        if (!named) break;
+        if (!named) {
+            d.final_fit = base.fit;  // the round's base: its control refit when that was adopted
+            break;
+        }
         d.named_rounds.push_back(d.rounds.size() - 1);
         const CandidateResult& winner = d.rounds.back().ranked[*d.rounds.back().named];
         d.final_fit = winner.fit;
@@ -485,7 +488,10 @@ Diagnosis diagnose(const nlohmann::json& case_json, const std::string& file, con
     const Candidate* final_candidate = named_so_far ? &*named_so_far : nullptr;
     // The extended case and the final residuals.
     d.extended_case = fitted_case_json(base.setup, d.final_fit.unknowns, final_candidate, d.final_fit.parameters);
-    if (d.named_rounds.empty()) d.final_residuals = d.baseline_residuals;
+    bool control_adopted = false;
+    for (const DiagnosisRound& r : d.rounds)
+        for (const DiagnosisRound::Control& c : r.controls) control_adopted = control_adopted || c.adopted;
+    if (d.named_rounds.empty() && !control_adopted) d.final_residuals = d.baseline_residuals;
     else d.final_residuals = residuals_of(base.setup, d.final_fit, final_candidate, data, d.simulations);
 
     if (!d.named_rounds.empty()) {

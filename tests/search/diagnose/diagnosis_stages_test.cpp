@@ -132,6 +132,10 @@ TEST(ControlRefit, KeepsANoOpCandidateFromBeingNamedForABetterFitOfTheUnknowns) 
     EXPECT_TRUE(c.adopted);
     EXPECT_LT(c.chi2_train, c.chi2_train_before);
     EXPECT_EQ(with.rounds[0].base_fit.score.chi2_train, c.chi2_train);
+    // Nothing named: the final fit, and the extended case's push speed, are the control's.
+    EXPECT_EQ(with.final_fit.score.chi2_train, c.chi2_train);
+    EXPECT_EQ(with.extended_case.at("initial").at("push").at("speed").get<double>(), with.final_fit.unknowns.at(0));
+    EXPECT_NEAR(with.final_fit.unknowns.at(0), 1.5, 0.05);
     std::printf("MEASURED control: base chi2 train %.1f -> %.1f, the no-op's held-out gain %.1f (p %.3g)\n",
                 c.chi2_train_before, c.chi2_train, with.rounds[0].ranked.front().held_out_gain,
                 with.rounds[0].ranked.front().test.p_value);
