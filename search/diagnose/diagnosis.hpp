@@ -8,7 +8,11 @@
 // 3. each candidate refitted with the unknowns on the training part, scored
 //    on the held-out part: held-out gain G = chi2_base - chi2_cand, an
 //    F-test of G / k against the candidate's held-out chi2 / n (the noise
-//    left, from the data), and BIC = chi2 + p ln n over all the data;
+//    left, from the data), and BIC = chi2 + p ln n over all the data; with
+//    more than refit_top candidates, all are screened and only the best by
+//    training chi2 refitted (the ones that then rank first or tie, too);
+//    the round's base is refitted from the best candidate's unknowns
+//    without its effect (a control) and replaced when that fits better;
 // 4. the candidate with the largest held-out gain is named when its F-test
 //    p-value is below alpha / M (M candidates in the round, Bonferroni);
 //    when another significant candidate fits the held-out samples as well
