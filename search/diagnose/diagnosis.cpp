@@ -139,10 +139,16 @@ void profile_named(const RoundBase& base, const DataScorer& scorer, DiagnosisRou
 // gain, or is significant and tied with the first, is refitted too, until
 // none is. What a pruned candidate reports is its screen's best point: an
 // upper bound on its refitted chi2.
-std::vector<std::size_t> to_promote(const std::vector<CandidateResult>& results, const DiagnoseOptions& options) {
+// The valid candidate with the largest held-out gain (the first of equals).
+std::optional<std::size_t> best_by_held_out_gain(const std::vector<CandidateResult>& results) {
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < results.size(); ++i)
         if (results[i].fit.score.valid && (!best || results[i].held_out_gain > results[*best].held_out_gain)) best = i;
+    return best;
+}
+
+std::vector<std::size_t> to_promote(const std::vector<CandidateResult>& results, const DiagnoseOptions& options) {
+    const std::optional<std::size_t> best = best_by_held_out_gain(results);
     std::vector<std::size_t> out;
     if (!best) return out;
     const CandidateResult& b = results[*best];
@@ -239,9 +245,7 @@ DiagnosisRound run_round(RoundBase& base, const DataScorer& scorer, const std::v
     // new best should a promotion after it bring one (at most twice).
     std::vector<std::size_t> controlled;
     while (options.control_refit && controlled.size() < 2) {
-        std::optional<std::size_t> best;
-        for (std::size_t i = 0; i < results.size(); ++i)
-            if (results[i].fit.score.valid && (!best || results[i].held_out_gain > results[*best].held_out_gain)) best = i;
+        const std::optional<std::size_t> best = best_by_held_out_gain(results);
         if (!best || !results[*best].significant ||
             std::find(controlled.begin(), controlled.end(), *best) != controlled.end())
             break;

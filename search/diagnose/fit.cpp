@@ -227,10 +227,11 @@ struct FitProblem {
         }
     }
 
-    // The point of these values.
-    search::TrialPoint point_of(const std::vector<double>& unknowns, const std::vector<double>& parameters) const {
+    // The point of these values, over `of` (these factors or some of them).
+    search::TrialPoint point_of(const std::vector<search::Factor>& of, const std::vector<double>& unknowns,
+                                const std::vector<double>& parameters) const {
         search::TrialPoint out;
-        for (const search::Factor& f : factors) {
+        for (const search::Factor& f : of) {
             double v = 0.0;
             for (std::size_t i = 0; i < setup->unknowns.size(); ++i)
                 if ("unknown:" + setup->unknowns[i].name == f.name) v = unknowns[i];
@@ -288,16 +289,7 @@ FitResult screen_fit(const FitSetup& setup, const DataScorer& scorer, const Cand
     // between its levels 0 and 2.5, both worse than none, and the screen
     // alone left it at "no effect" (measured).
     if (!screened.empty()) {
-        const search::TrialPoint from = [&] {
-            search::TrialPoint p;
-            for (const search::Factor& f : screened) {
-                double v = 0.0;
-                for (std::size_t i = 0; i < candidate->parameters.size(); ++i)
-                    if ("effect:" + candidate->parameters[i].name == f.name) v = out.parameters[i];
-                p.values.push_back({f.name, f.path, v, -1, false});
-            }
-            return p;
-        }();
+        const search::TrialPoint from = problem.point_of(screened, out.unknowns, out.parameters);
         const std::vector<double> polish_start = out.parameters;
         const search::TrialEvaluator evaluator = [&](const search::TrialPoint& point) {
             std::vector<double> unknowns = out.unknowns, parameters = polish_start;
@@ -360,8 +352,8 @@ FitResult refine_fit(const FitSetup& setup, const DataScorer& scorer, const Cand
         refine_options.initial_step = options.initial_step;
         refine_options.penalty = kInvalidObjective;
         refine_options.threads = 1;
-        const search::RefineResult refined = search::refine(problem.factors, {}, {problem.point_of(out.unknowns, out.parameters)},
-                                                            evaluator, refine_options);
+        const search::TrialPoint start = problem.point_of(problem.factors, out.unknowns, out.parameters);
+        const search::RefineResult refined = search::refine(problem.factors, {}, {start}, evaluator, refine_options);
         if (!refined.starts.empty()) {
             const search::StartResult& best = refined.starts.front();
             out.nlopt_status = best.result_code;
@@ -371,8 +363,8 @@ FitResult refine_fit(const FitSetup& setup, const DataScorer& scorer, const Cand
             // Then the whole record, from the early fit, in small steps.
             early = false;
             refine_options.initial_step = 0.25 * options.initial_step;
-            const search::RefineResult full = search::refine(
-                problem.factors, {}, {problem.point_of(out.unknowns, out.parameters)}, evaluator, refine_options);
+            const search::TrialPoint from = problem.point_of(problem.factors, out.unknowns, out.parameters);
+            const search::RefineResult full = search::refine(problem.factors, {}, {from}, evaluator, refine_options);
             if (!full.starts.empty() && std::isfinite(full.starts.front().best_objective)) {
                 out.nlopt_status = full.starts.front().result_code;
                 problem.apply(full.starts.front().best_point, out.unknowns, out.parameters);
