@@ -3,10 +3,14 @@
 // speed: wall and CPU time per trial of the benchmark fall on one thread, with
 // everything on, self-collision off and hard stops off (issue 3, "Speed").
 // convergence: a full factorial over the case's unknowns, each trial run at
-// (h, N), (h/2, N) and (h, 2N); per trial the OBJ2 distance between the final
-// poses of two runs (summed horizontal COM distance of head and both upper
-// legs), its median and 90th percentile, and how many trials change status
-// (issue 3, "Convergence"). JSON on stdout (and --out), a summary on stderr.
+// (h, N), (h/2, N) and (h, 2N), and once more at (h, N) with every unknown
+// nudged by one part in 1e9 of its range; per trial the OBJ2 distance between
+// the final poses of two runs (summed horizontal COM distance of head and both
+// upper legs), its median and 90th percentile, and how many trials change
+// status (issue 3, "Convergence"). The nudged run measures the model's own
+// determinacy: a change far below any physical uncertainty, so whatever it
+// moves the final pose by is the floor under which no step or iteration
+// comparison can converge. JSON on stdout (and --out), a summary on stderr.
 
 #include "command_bench.hpp"
 
@@ -201,7 +205,12 @@ struct RunSetting {
     const char* name;
     double step_s;
     int iterations;
+    double nudge = 0.0;  // every unknown moved by this fraction of its range
 };
+
+// Small enough to be no physical difference (1 nm of position, 2e-7 deg of
+// heading on the stairwell's ranges), large enough to survive rounding.
+constexpr double kNudgeFraction = 1e-9;
 
 struct RunOutcome {
     std::string status;
@@ -212,9 +221,15 @@ struct RunOutcome {
 };
 
 RunOutcome run_one(const nlohmann::json& base, const std::string& file, const BodyModel& body,
-                   const search::TrialPoint& point, const RunSetting& setting) {
+                   const std::vector<search::Factor>& factors, const search::TrialPoint& point,
+                   const RunSetting& setting) {
     nlohmann::json json = base;
-    for (const search::FactorValue& v : point.values) set_case_value(json, v.path, v.value, "unknowns");
+    for (const search::FactorValue& v : point.values) {
+        double value = v.value;
+        for (const search::Factor& f : factors)
+            if (f.path == v.path) value += setting.nudge * (f.max - f.min);
+        set_case_value(json, v.path, value, "unknowns");
+    }
     set_case_value(json, "simulation.step_s", setting.step_s, "bench");
     set_case_value(json, "simulation.solver_iterations", setting.iterations, "bench");
     const Case c = case_from_json(json, file);
@@ -273,8 +288,9 @@ int run_convergence(ConvergenceOptions options) {
 
     const double h = base_case.settings.step_s;
     const int n = base_case.settings.solver_iterations;
-    const RunSetting settings[] = {{"h_N", h, n}, {"half_h_N", 0.5 * h, n}, {"h_2N", h, 2 * n}};
-    constexpr int kSettings = 3;
+    const RunSetting settings[] = {
+        {"h_N", h, n}, {"half_h_N", 0.5 * h, n}, {"h_2N", h, 2 * n}, {"h_N_nudged", h, n, kNudgeFraction}};
+    constexpr int kSettings = 4;
     const std::size_t trials = design.points.size();
     std::vector<std::vector<RunOutcome>> runs(trials, std::vector<RunOutcome>(kSettings));
 
@@ -285,7 +301,7 @@ int run_convergence(ConvergenceOptions options) {
         tbb::parallel_for(std::size_t{0}, trials * kSettings, [&](std::size_t job) {
             const std::size_t t = job / kSettings;
             const int s = static_cast<int>(job % kSettings);
-            runs[t][s] = run_one(base, common.case_file, body, design.points[t], settings[s]);
+            runs[t][s] = run_one(base, common.case_file, body, factors, design.points[t], settings[s]);
         });
     });
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -309,11 +325,15 @@ int run_convergence(ConvergenceOptions options) {
     out["unknowns_source"] = base.contains("unknowns") ? "case unknowns" : "fallback mapping (seed 003 Table 5)";
     nlohmann::json setting_list = nlohmann::json::array();
     for (const RunSetting& s : settings)
-        setting_list.push_back({{"name", s.name}, {"step_s", s.step_s}, {"solver_iterations", s.iterations}});
+        setting_list.push_back({{"name", s.name},
+                                {"step_s", s.step_s},
+                                {"solver_iterations", s.iterations},
+                                {"nudge_fraction_of_range", s.nudge}});
     out["settings"] = setting_list;
-    std::vector<double> step_d, iter_d;
+    std::vector<double> step_d, iter_d, nudge_d;
     out["step"] = comparison(runs, 0, 1, settings, step_d);
     out["iterations"] = comparison(runs, 0, 2, settings, iter_d);
+    out["nudge"] = comparison(runs, 0, 3, settings, nudge_d);
 
     nlohmann::json trial_list = nlohmann::json::array();
     std::vector<double> cpu_per_setting(kSettings, 0.0);
@@ -331,6 +351,7 @@ int run_convergence(ConvergenceOptions options) {
                               {"values", values},
                               {"step_distance_m", obj2_distance(runs[t][0], runs[t][1])},
                               {"iterations_distance_m", obj2_distance(runs[t][0], runs[t][2])},
+                              {"nudge_distance_m", obj2_distance(runs[t][0], runs[t][3])},
                               {"runs", per_run}});
     }
     nlohmann::json mean_wall = nlohmann::json::object();
@@ -346,6 +367,7 @@ int run_convergence(ConvergenceOptions options) {
         std::cerr << "convergence over " << trials << " trials at h = " << h << " s, N = " << n << " (" << wall << " s)\n";
         line("h vs h/2", out["step"]);
         line("N vs 2N", out["iterations"]);
+        line("nudged by 1e-9 of each range", out["nudge"]);
     }
     emit(out, common);
     return 0;
@@ -378,7 +400,8 @@ Runner register_bench_command(CLI::App& app) {
     speed_command->add_option("--trials", speed->trials, "Trials per variant (default 7)");
     CLI::App* convergence_command = command->add_subcommand(
         "convergence", "Full factorial over the case's unknowns (default cases/stairwell/stairwell.json) at (h, N), "
-                       "(h/2, N), (h, 2N): OBJ2 distance median and P90, status changes.");
+                       "(h/2, N), (h, 2N) and (h, N) with every unknown nudged by 1e-9 of its range: OBJ2 distance median and P90, "
+                       "status changes.");
     add_common(convergence_command, convergence->common);
     convergence_command->add_option("--threads", convergence->threads, "Worker threads (default: all cores)");
     convergence_command->add_option("--levels", convergence->levels, "Levels per unknown (default: each unknown's)")

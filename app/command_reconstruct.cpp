@@ -38,6 +38,7 @@ int run_reconstruct(const ReconstructOptions& options) {
     run.resume = options.resume;
     run.progress = search::make_stderr_progress(options.quiet);
     run.numerical_variants = resolution_variants(prepared.c.settings.step_s, prepared.c.settings.solver_iterations);
+    run.numerical_variants.push_back(nudge_variant(prepared.spec.unknowns));
     install_interrupt_handler();
     const Reconstruction result =
         fallrecon::reconstruct::reconstruct(prepared.spec, interruptible(evaluator_factory(prepared, engine_simulate())), run);

@@ -1,5 +1,6 @@
 // Summary, answer and reproducibility sections.
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -79,12 +80,13 @@ void summary_section(HtmlPage& page, const RunFolder& folder) {
     page.end_section();
 }
 
-// The best fit simulated again at a finer resolution: what its objective
-// owes to the step and the solver's iteration count.
+// The best fit simulated again at a finer resolution and with its unknowns
+// nudged: what its objective owes to the step, the solver's iteration count
+// and the model's own determinacy.
 static void numerical_checks_table(HtmlPage& page, const json& best) {
     const json* checks = best.contains("numerical_checks") && best["numerical_checks"].is_array()
                              ? &best["numerical_checks"] : nullptr;
-    page.heading("The best fit at a finer resolution");
+    page.heading("The best fit at a finer resolution and nudged");
     if (!checks || checks->empty()) {
         page.missing("no numerical check was run for this reconstruction");
         return;
@@ -93,14 +95,22 @@ static void numerical_checks_table(HtmlPage& page, const json& best) {
     for (const json& c : *checks) {
         const std::string variant = c.value("variant", std::string("?"));
         const bool valid = c.contains("objective_m") && c["objective_m"].is_number();
-        rows.push_back({text_cell(variant), number_cell(c.value("value", 0.0), 6, "check_value:" + variant),
+        const bool nudge = c.value("path", std::string()) == "unknowns";
+        char fraction[32];
+        std::snprintf(fraction, sizeof fraction, "%.0e", c.value("value", 0.0));
+        rows.push_back({text_cell(variant),
+                        nudge ? Cell{std::string("each unknown moved by ") + fraction + " of its range", "check_value:" + variant,
+                                     exact(c.value("value", 0.0))}
+                              : number_cell(c.value("value", 0.0), 6, "check_value:" + variant),
                         valid ? number_cell(c["objective_m"].get<double>(), 4, "check_objective:" + variant)
                               : text_cell(c.value("status", std::string("not run"))),
                         valid ? number_cell(c["change_m"].get<double>(), 4, "check_change:" + variant) : text_cell("-")});
     }
-    page.paragraph("The same initial conditions simulated again with half the step and with twice the solver "
-                   "iterations. A change comparable to the tolerance means the fit depends on the numerical "
-                   "resolution, not only on the evidence (docs/engine.md, convergence).", "note");
+    page.paragraph("The same initial conditions simulated again with half the step, with twice the solver "
+                   "iterations, and with every unknown moved by a part in a billion of its range, far below "
+                   "anything the evidence could resolve. A change comparable to the tolerance means the fit "
+                   "depends on the numerical resolution or is decided by the fall's own sensitivity, not only "
+                   "on the evidence (docs/engine.md, convergence).", "note");
     page.table({"variant", "setting", "objective (m)", "change (m)"}, rows, "numerical-checks");
 }
 
@@ -159,7 +169,7 @@ void answer_section(HtmlPage& page, const RunFolder& folder) {
                                            robust ? "true" : "false"}
                                     : text_cell("not checked")});
         }
-        page.table({"hypothesis", "description", "best objective (m)", "evidence", "at a finer resolution"}, rows,
+        page.table({"hypothesis", "description", "best objective (m)", "evidence", "finer resolution, nudged"}, rows,
                    "hypotheses");
     }
     page.end_section();

@@ -12,9 +12,23 @@ std::vector<NumericalVariant> resolution_variants(double step_s, int iterations)
             {"twice the solver iterations", "simulation.solver_iterations", 2.0 * iterations}};
 }
 
+NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction) {
+    NumericalVariant v{"nudged unknowns", "unknowns", fraction, {}};
+    for (const Unknown& u : unknowns)
+        if (u.max > u.min) v.nudges.push_back({u.path, fraction * (u.max - u.min), u.min, u.max});
+    return v;
+}
+
 search::TrialPoint with_variant(const search::TrialPoint& point, const NumericalVariant& variant) {
     search::TrialPoint out = point;
-    out.values.push_back(search::FactorValue{variant.path, variant.path, variant.value, -1, true});
+    if (variant.nudges.empty()) {
+        out.values.push_back(search::FactorValue{variant.path, variant.path, variant.value, -1, true});
+        return out;
+    }
+    for (search::FactorValue& value : out.values)
+        for (const UnknownNudge& n : variant.nudges)
+            if (value.path == n.path)
+                value.value = value.value + n.offset <= n.max ? value.value + n.offset : value.value - n.offset;
     return out;
 }
 

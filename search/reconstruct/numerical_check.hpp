@@ -5,19 +5,41 @@
 // change of step (docs/engine.md, "Convergence"), so a best fit, or a
 // hypothesis' verdict, that moves by more than the tolerance under these
 // variants is a result of the model's resolution and the report must say so.
+//
+// A third variant keeps the resolution and moves every unknown by one part in
+// 1e9 of its range, a difference no evidence could ever resolve. Falls with
+// several contacts amplify even that: on the stairwell design a nudge of 1e-9
+// moves the final pose by a median 3.6 cm (P90 0.79 m; docs/engine.md,
+// "Convergence"), so the nudge measures how far the model itself determines
+// the fit at all, and a verdict that flips under it is decided by noise.
 
 #include <string>
 #include <vector>
 
+#include "search/reconstruct/reconstruction_spec.hpp"
 #include "search/trial_outcome.hpp"
 
 namespace fallrecon::reconstruct {
 
-struct NumericalVariant {
-    std::string name;  // "half step", "twice the solver iterations"
-    std::string path;  // case path it sets, e.g. "simulation.step_s"
-    double value = 0.0;
+// One unknown's move under a nudge: +offset, or -offset where that would
+// leave [min, max].
+struct UnknownNudge {
+    std::string path;
+    double offset = 0.0;
+    double min = 0.0;
+    double max = 0.0;
 };
+
+struct NumericalVariant {
+    std::string name;  // "half step", "twice the solver iterations", "nudged unknowns"
+    std::string path;  // case path it sets, e.g. "simulation.step_s"; "unknowns" for a nudge
+    double value = 0.0;  // the value it sets; for a nudge, the fraction of each range
+    std::vector<UnknownNudge> nudges;  // non-empty: the variant moves the unknowns instead of setting `path`
+};
+
+// Small enough to be no physical difference (1 nm on a 1 m range), large
+// enough to survive rounding of any value the case can hold.
+constexpr double kNudgeFraction = 1e-9;
 
 struct NumericalCheck {
     NumericalVariant variant;
@@ -28,9 +50,13 @@ struct NumericalCheck {
 // The variants of a case run at step `step_s` with `iterations` solver iterations.
 std::vector<NumericalVariant> resolution_variants(double step_s, int iterations);
 
+// Every unknown moved by `fraction` of its range (unknowns with min == max stay).
+NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);
+
 // `point` with the variant's value set as one more (fixed) value, so that the
 // evaluator applies it like any unknown and a cache keyed by the point's
-// values never mistakes it for the point itself.
+// values never mistakes it for the point itself; for a nudge, `point` with its
+// unknowns moved.
 search::TrialPoint with_variant(const search::TrialPoint& point, const NumericalVariant& variant);
 
 // Each variant of `point`, whose own objective is `objective`. Failed

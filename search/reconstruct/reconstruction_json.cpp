@@ -44,13 +44,20 @@ std::string fmt(double v, int digits) {
 
 json checks_json(const std::vector<NumericalCheck>& checks) {
     json out = json::array();
-    for (const NumericalCheck& c : checks)
-        out.push_back({{"variant", c.variant.name},
-                       {"path", c.variant.path},
-                       {"value", c.variant.value},
-                       {"objective_m", search::is_valid(c.outcome) ? json(c.outcome.objective) : json(nullptr)},
-                       {"status", c.outcome.status},
-                       {"change_m", search::is_valid(c.outcome) ? json(c.change) : json(nullptr)}});
+    for (const NumericalCheck& c : checks) {
+        json check = {{"variant", c.variant.name},
+                      {"path", c.variant.path},
+                      {"value", c.variant.value},
+                      {"objective_m", search::is_valid(c.outcome) ? json(c.outcome.objective) : json(nullptr)},
+                      {"status", c.outcome.status},
+                      {"change_m", search::is_valid(c.outcome) ? json(c.change) : json(nullptr)}};
+        if (!c.variant.nudges.empty()) {
+            json nudges = json::object();
+            for (const UnknownNudge& n : c.variant.nudges) nudges[n.path] = n.offset;
+            check["nudge_offsets"] = nudges;  // path -> |offset| (subtracted where adding leaves the range)
+        }
+        out.push_back(std::move(check));
+    }
     return out;
 }
 

@@ -49,7 +49,16 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
     ASSERT_EQ(j.at("trials").size(), 32u);
     EXPECT_DOUBLE_EQ(j.at("settings")[1].at("step_s").get<double>(), 0.5 * j.at("step_s").get<double>());
     EXPECT_EQ(j.at("settings")[2].at("solver_iterations").get<int>(), 2 * j.at("solver_iterations").get<int>());
-    for (const char* key : {"step", "iterations"}) {
+    // The fourth run is the first with every unknown nudged by 1e-9 of its range.
+    EXPECT_EQ(j.at("settings")[3].at("step_s").get<double>(), j.at("step_s").get<double>());
+    EXPECT_EQ(j.at("settings")[3].at("solver_iterations").get<int>(), j.at("solver_iterations").get<int>());
+    EXPECT_DOUBLE_EQ(j.at("settings")[3].at("nudge_fraction_of_range").get<double>(), 1e-9);
+    EXPECT_DOUBLE_EQ(j.at("settings")[0].at("nudge_fraction_of_range").get<double>(), 0.0);
+    // In 0.05 s most trials have not amplified the nudge: their pose moved by
+    // about the nudge itself (1e-9 of x's 1 m range, on three segments). A few
+    // (10 m/s shoves at x = 1 m) already carry 1e-5 m then (docs/engine.md).
+    EXPECT_LT(j.at("nudge").at("median_m").get<double>(), 1e-7);
+        for (const char* key : {"step", "iterations", "nudge"}) {
         const nlohmann::json& c = j.at(key);
         EXPECT_EQ(c.at("trials").get<int>(), 32);
         EXPECT_GE(c.at("median_m").get<double>(), 0.0);
@@ -57,11 +66,13 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
         EXPECT_GE(c.at("max_m").get<double>(), c.at("p90_m").get<double>());
         EXPECT_GE(c.at("status_differs").get<int>(), 0);
     }
-    // Trials in design order, each with its three runs.
+    // Trials in design order, each with its four runs.
     for (std::size_t t = 0; t < j.at("trials").size(); ++t) {
         const nlohmann::json& trial = j.at("trials")[t];
         EXPECT_EQ(trial.at("trial").get<std::size_t>(), t + 1);
-        EXPECT_EQ(trial.at("runs").size(), 3u);
+        EXPECT_EQ(trial.at("runs").size(), 4u);
+        // The nudge is applied to every trial.
+        EXPECT_GT(trial.at("nudge_distance_m").get<double>(), 0.0);
         EXPECT_LE(trial.at("runs")[0].at("end_time_s").get<double>(), 0.05 + 1e-9);
     }
 }
@@ -74,6 +85,7 @@ TEST(BenchCommand, ConvergenceResultsDoNotDependOnTheThreadCount) {
     ASSERT_EQ(run(common + "--threads 2 --out " + two.string()), 0);
     EXPECT_EQ(read_json(one).at("step"), read_json(two).at("step"));
     EXPECT_EQ(read_json(one).at("iterations"), read_json(two).at("iterations"));
+    EXPECT_EQ(read_json(one).at("nudge"), read_json(two).at("nudge"));
 }
 
 TEST(BenchCommand, SpeedReportsEveryVariant) {

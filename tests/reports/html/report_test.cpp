@@ -97,8 +97,10 @@ TEST(Report, StairwellReconstructionReportEqualsReconstructionJson) {
         EXPECT_EQ(data_value(html, "supported:" + name), h["supported"].get<bool>() ? "true" : "false");
         EXPECT_EQ(data_value(html, "robust:" + name), h["verdict_robust"].get<bool>() ? "true" : "false");
     }
-    // The best fit simulated again at half the step and twice the iterations, as reconstruct measured it.
-    ASSERT_EQ(r["best"]["numerical_checks"].size(), 2u);
+    // The best fit simulated again at half the step, twice the iterations and
+    // with its unknowns nudged, as reconstruct measured it.
+    ASSERT_EQ(r["best"]["numerical_checks"].size(), 3u);
+    EXPECT_EQ(r["best"]["numerical_checks"][2]["variant"], "nudged unknowns");
     for (const json& c : r["best"]["numerical_checks"]) {
         const std::string variant = c["variant"].get<std::string>();
         EXPECT_EQ(value_of(html, "check_value:" + variant), c["value"].get<double>());

@@ -102,15 +102,19 @@ TEST(ReconstructFake, NumericalChecksReportTheBestAndEveryVerdictUnderAFinerReso
     ASSERT_EQ(options.numerical_variants.size(), 2u);
     EXPECT_EQ(options.numerical_variants[0].path, "simulation.step_s");
     EXPECT_DOUBLE_EQ(options.numerical_variants[0].value, 0.5 * p.c.settings.step_s);
+    options.numerical_variants.push_back(nudge_variant(p.spec.unknowns));
 
-    // An engine whose answer does not depend on the resolution: no change, every verdict robust.
+    // An engine whose answer does not depend on the resolution and is smooth in
+    // its inputs: no change beyond the nudge itself, every verdict robust.
     const Reconstruction steady = reconstruct(p.spec, evaluator_factory(p, testing::fake_fall), options);
     ASSERT_TRUE(steady.best.has_value());
-    ASSERT_EQ(steady.numerical_checks.size(), 2u);
+    ASSERT_EQ(steady.numerical_checks.size(), 3u);
     for (const NumericalCheck& c : steady.numerical_checks) {
         EXPECT_EQ(c.outcome.status, "ok");
-        EXPECT_EQ(c.change, 0.0) << c.variant.name;
+        EXPECT_LT(std::abs(c.change), 1e-6) << c.variant.name;
     }
+    EXPECT_EQ(steady.numerical_checks[0].change, 0.0);
+    EXPECT_EQ(steady.numerical_checks[1].change, 0.0);
     for (const HypothesisResult& h : steady.hypotheses) EXPECT_TRUE(h.verdict_robust) << h.name;
 
     // One whose answer moves at half the step: the best's change is measured, and
@@ -118,17 +122,68 @@ TEST(ReconstructFake, NumericalChecksReportTheBestAndEveryVerdictUnderAFinerReso
     const Reconstruction shaky = reconstruct(p.spec, evaluator_factory(p, step_sensitive_fall), options);
     ASSERT_TRUE(shaky.best.has_value());
     EXPECT_EQ(shaky.best->outcome.objective, steady.best->outcome.objective);
-    ASSERT_EQ(shaky.numerical_checks.size(), 2u);
+    ASSERT_EQ(shaky.numerical_checks.size(), 3u);
     EXPECT_GT(shaky.numerical_checks[0].change, 1.0);
     EXPECT_EQ(shaky.numerical_checks[1].change, 0.0);
+    EXPECT_LT(std::abs(shaky.numerical_checks[2].change), 1e-6);
     EXPECT_GT(largest_change(shaky.numerical_checks), 1.0);
     const HypothesisResult& pushed = hypothesis(shaky, "pushed");
     ASSERT_TRUE(pushed.supported);
     EXPECT_FALSE(pushed.verdict_robust);
     const nlohmann::json j = reconstruction_to_json(shaky, p.spec, RunRecord{});
-    EXPECT_EQ(j["best"]["numerical_checks"].size(), 2u);
+    EXPECT_EQ(j["best"]["numerical_checks"].size(), 3u);
+    EXPECT_EQ(j["best"]["numerical_checks"][2]["path"], "unknowns");
+    EXPECT_EQ(j["best"]["numerical_checks"][2]["nudge_offsets"].size(), 5u);
     EXPECT_GT(j["best"]["largest_numerical_change_m"].get<double>(), 1.0);
     EXPECT_NE(reconstruction_summary(shaky, p.spec).find("NOT ROBUST"), std::string::npos);
+}
+
+TEST(ReconstructFake, NudgeVariantMovesEveryVariedUnknownInsideItsRange) {
+    const PreparedCase p = testing::prepared(testing::truth_case());
+    std::vector<Unknown> unknowns = p.spec.unknowns;
+    unknowns[4].min = unknowns[4].max = 2.0;  // omega held: not nudged
+    const NumericalVariant nudge = nudge_variant(unknowns, 1e-6);
+    EXPECT_EQ(nudge.path, "unknowns");
+    ASSERT_EQ(nudge.nudges.size(), 4u);
+    search::TrialPoint point;
+    point.values = {{"x", "initial.x", 1.0, -1, false},             // at its max: moved down
+                    {"y", "initial.y", 0.0, -1, false},
+                    {"theta", "initial.heading_deg", 5.0, -1, false},
+                    {"omega", "initial.angular_velocity_deg_s.2", 2.0, -1, true}};
+    const search::TrialPoint moved = with_variant(point, nudge);
+    ASSERT_EQ(moved.values.size(), point.values.size());
+    EXPECT_DOUBLE_EQ(moved.values[0].value, 1.0 - 1e-6 * 1.0);
+    EXPECT_DOUBLE_EQ(moved.values[1].value, 1e-6 * 0.4);
+    EXPECT_DOUBLE_EQ(moved.values[2].value, 5.0 + 1e-6 * 60.0);
+    EXPECT_EQ(moved.values[3].value, 2.0);
+    // A resolution variant appends its setting instead.
+    const search::TrialPoint half = with_variant(point, resolution_variants(0.004, 20)[0]);
+    ASSERT_EQ(half.values.size(), point.values.size() + 1);
+    EXPECT_EQ(half.values.back().path, "simulation.step_s");
+}
+
+// Like the engine on a multi-contact fall: the answer jumps by up to 0.4 m per
+// segment with the last bits of the position, whatever the step.
+SimulationResult noise_sensitive_fall(const BodyModel& body, const Scene& scene, const InitialConditions& initial,
+                                      const SimulationSettings& settings) {
+    SimulationResult r = testing::fake_fall(body, scene, initial, settings);
+    const double jitter = std::fmod(std::abs(initial.x_m) * 1.2345e11, 1.0);
+    for (SegmentState& s : r.final_segments) s.com_m.x() += 0.4 * jitter;
+    return r;
+}
+
+TEST(ReconstructFake, NudgeCheckMeasuresAnAnswerThatTheLastBitsDecide) {
+    const PreparedCase p = testing::prepared(testing::truth_case());
+    ReconstructOptions options;
+    options.threads = 2;
+    options.numerical_variants = {nudge_variant(p.spec.unknowns)};
+    const Reconstruction r = reconstruct(p.spec, evaluator_factory(p, noise_sensitive_fall), options);
+    ASSERT_TRUE(r.best.has_value());
+    ASSERT_EQ(r.numerical_checks.size(), 1u);
+    EXPECT_EQ(r.numerical_checks[0].outcome.status, "ok");
+    // 1e-9 of x's 1 m range moves the jitter by 123.45 of its periods: the
+    // objective changes by far more than a nudge could in a smooth answer.
+    EXPECT_GT(std::abs(r.numerical_checks[0].change), 1e-3);
 }
 
 TEST(ReconstructFake, ScreeningDropsTheFactorWithoutEffect) {
