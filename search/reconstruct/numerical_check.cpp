@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <string>
 
 namespace fallrecon::reconstruct {
 
@@ -19,6 +20,22 @@ NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double frac
     return v;
 }
 
+std::vector<NumericalVariant> nudge_variants(const std::vector<Unknown>& unknowns, int count, double fraction) {
+    std::vector<NumericalVariant> out;
+    for (int k = 0; k < count; ++k) {
+        NumericalVariant v = nudge_variant(unknowns, fraction);
+        v.name += " " + std::to_string(k + 1);
+        for (std::size_t j = 0; j < v.nudges.size(); ++j) {
+            const unsigned bit = static_cast<unsigned>(j);
+            const unsigned negative = (k & 1u) ^ ((k >> 1) & bit & 1u) ^ ((k >> 2) & (bit >> 1) & 1u) ^
+                                      ((k >> 3) & (bit >> 2) & 1u);
+            if (negative) v.nudges[j].offset = -v.nudges[j].offset;
+        }
+        out.push_back(std::move(v));
+    }
+    return out;
+}
+
 search::TrialPoint with_variant(const search::TrialPoint& point, const NumericalVariant& variant) {
     search::TrialPoint out = point;
     if (variant.nudges.empty()) {
@@ -28,7 +45,9 @@ search::TrialPoint with_variant(const search::TrialPoint& point, const Numerical
     for (search::FactorValue& value : out.values)
         for (const UnknownNudge& n : variant.nudges)
             if (value.path == n.path)
-                value.value = value.value + n.offset <= n.max ? value.value + n.offset : value.value - n.offset;
+                value.value = value.value + n.offset <= n.max && value.value + n.offset >= n.min
+                                  ? value.value + n.offset
+                                  : value.value - n.offset;
     return out;
 }
 

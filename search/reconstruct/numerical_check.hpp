@@ -6,12 +6,14 @@
 // hypothesis' verdict, that moves by more than the tolerance under these
 // variants is a result of the model's resolution and the report must say so.
 //
-// A third variant keeps the resolution and moves every unknown by one part in
-// 1e9 of its range, a difference no evidence could ever resolve. Falls with
+// Further variants keep the resolution and move every unknown by one part in
+// 1e9 of its range, in a few sign patterns: a difference no evidence could
+// ever resolve. Falls with
 // several contacts amplify even that: on the stairwell design a nudge of 1e-9
 // moves the final pose by a median 3.6 cm (P90 0.79 m; docs/engine.md,
 // "Convergence"), so the nudge measures how far the model itself determines
-// the fit at all, and a verdict that flips under it is decided by noise.
+// the fit at all, and a verdict that flips under one of them is decided by
+// noise.
 
 #include <string>
 #include <vector>
@@ -22,7 +24,7 @@
 namespace fallrecon::reconstruct {
 
 // One unknown's move under a nudge: +offset, or -offset where that would
-// leave [min, max].
+// leave [min, max] (offset may be negative).
 struct UnknownNudge {
     std::string path;
     double offset = 0.0;
@@ -52,6 +54,14 @@ std::vector<NumericalVariant> resolution_variants(double step_s, int iterations)
 
 // Every unknown moved by `fraction` of its range (unknowns with min == max stay).
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);
+
+// `count` nudges named "nudged unknowns 1".."count", each unknown j moved by
+// +-fraction of its range with signs that differ between the nudges: all +,
+// all -, alternating from +, alternating from -, then further patterns. One
+// nudge samples the model's noise once; a few show its spread.
+std::vector<NumericalVariant> nudge_variants(const std::vector<Unknown>& unknowns, int count,
+                                             double fraction = kNudgeFraction);
+constexpr int kDefaultNudges = 4;
 
 // `point` with the variant's value set as one more (fixed) value, so that the
 // evaluator applies it like any unknown and a cache keyed by the point's

@@ -1,5 +1,6 @@
 #include "search/reconstruct/reconstruction_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -61,16 +62,34 @@ json checks_json(const std::vector<NumericalCheck>& checks) {
     return out;
 }
 
-// "half step 0.31 m (+0.19), twice the solver iterations 0.13 m (+0.01)"
+// "half step 0.31 m (+0.19), twice the solver iterations 0.13 m (+0.01),
+// 4 nudges 0.11-0.25 m" (the nudges as one range; a failed one by its status).
 std::string checks_text(const std::vector<NumericalCheck>& checks, const std::string& unit) {
     std::string text;
+    int nudges = 0;
+    double low = 0.0, high = 0.0;
+    std::string nudge_failures;
     for (const NumericalCheck& c : checks) {
+        if (!c.variant.nudges.empty()) {
+            if (!search::is_valid(c.outcome)) {
+                nudge_failures += (nudge_failures.empty() ? "" : ", ") + c.variant.name + " " + c.outcome.status;
+                continue;
+            }
+            low = nudges == 0 ? c.outcome.objective : std::min(low, c.outcome.objective);
+            high = nudges == 0 ? c.outcome.objective : std::max(high, c.outcome.objective);
+            ++nudges;
+            continue;
+        }
         if (!text.empty()) text += ", ";
         text += c.variant.name + " ";
         text += search::is_valid(c.outcome)
                     ? fmt(c.outcome.objective, 3) + unit + " (" + (c.change >= 0 ? "+" : "") + fmt(c.change, 3) + ")"
                     : c.outcome.status;
     }
+    if (nudges > 0)
+        text += (text.empty() ? "" : ", ") + std::to_string(nudges) + (nudges == 1 ? " nudge " : " nudges ") +
+                fmt(low, 3) + (nudges == 1 ? "" : "-" + fmt(high, 3)) + unit;
+    if (!nudge_failures.empty()) text += (text.empty() ? "" : ", ") + nudge_failures;
     return text;
 }
 

@@ -99,8 +99,9 @@ TEST(Report, StairwellReconstructionReportEqualsReconstructionJson) {
     }
     // The best fit simulated again at half the step, twice the iterations and
     // with its unknowns nudged, as reconstruct measured it.
-    ASSERT_EQ(r["best"]["numerical_checks"].size(), 3u);
-    EXPECT_EQ(r["best"]["numerical_checks"][2]["variant"], "nudged unknowns");
+    ASSERT_EQ(r["best"]["numerical_checks"].size(), 6u);
+    EXPECT_EQ(r["best"]["numerical_checks"][2]["variant"], "nudged unknowns 1");
+    EXPECT_EQ(r["best"]["numerical_checks"][5]["variant"], "nudged unknowns 4");
     for (const json& c : r["best"]["numerical_checks"]) {
         const std::string variant = c["variant"].get<std::string>();
         EXPECT_EQ(value_of(html, "check_value:" + variant), c["value"].get<double>());

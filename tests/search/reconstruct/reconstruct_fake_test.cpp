@@ -102,13 +102,13 @@ TEST(ReconstructFake, NumericalChecksReportTheBestAndEveryVerdictUnderAFinerReso
     ASSERT_EQ(options.numerical_variants.size(), 2u);
     EXPECT_EQ(options.numerical_variants[0].path, "simulation.step_s");
     EXPECT_DOUBLE_EQ(options.numerical_variants[0].value, 0.5 * p.c.settings.step_s);
-    options.numerical_variants.push_back(nudge_variant(p.spec.unknowns));
+    for (NumericalVariant& nudge : nudge_variants(p.spec.unknowns, 2)) options.numerical_variants.push_back(nudge);
 
     // An engine whose answer does not depend on the resolution and is smooth in
     // its inputs: no change beyond the nudge itself, every verdict robust.
     const Reconstruction steady = reconstruct(p.spec, evaluator_factory(p, testing::fake_fall), options);
     ASSERT_TRUE(steady.best.has_value());
-    ASSERT_EQ(steady.numerical_checks.size(), 3u);
+    ASSERT_EQ(steady.numerical_checks.size(), 4u);
     for (const NumericalCheck& c : steady.numerical_checks) {
         EXPECT_EQ(c.outcome.status, "ok");
         EXPECT_LT(std::abs(c.change), 1e-6) << c.variant.name;
@@ -122,18 +122,22 @@ TEST(ReconstructFake, NumericalChecksReportTheBestAndEveryVerdictUnderAFinerReso
     const Reconstruction shaky = reconstruct(p.spec, evaluator_factory(p, step_sensitive_fall), options);
     ASSERT_TRUE(shaky.best.has_value());
     EXPECT_EQ(shaky.best->outcome.objective, steady.best->outcome.objective);
-    ASSERT_EQ(shaky.numerical_checks.size(), 3u);
+    ASSERT_EQ(shaky.numerical_checks.size(), 4u);
     EXPECT_GT(shaky.numerical_checks[0].change, 1.0);
     EXPECT_EQ(shaky.numerical_checks[1].change, 0.0);
     EXPECT_LT(std::abs(shaky.numerical_checks[2].change), 1e-6);
+    EXPECT_LT(std::abs(shaky.numerical_checks[3].change), 1e-6);
     EXPECT_GT(largest_change(shaky.numerical_checks), 1.0);
     const HypothesisResult& pushed = hypothesis(shaky, "pushed");
     ASSERT_TRUE(pushed.supported);
     EXPECT_FALSE(pushed.verdict_robust);
     const nlohmann::json j = reconstruction_to_json(shaky, p.spec, RunRecord{});
-    EXPECT_EQ(j["best"]["numerical_checks"].size(), 3u);
-    EXPECT_EQ(j["best"]["numerical_checks"][2]["path"], "unknowns");
-    EXPECT_EQ(j["best"]["numerical_checks"][2]["nudge_offsets"].size(), 5u);
+    EXPECT_EQ(j["best"]["numerical_checks"].size(), 4u);
+    EXPECT_EQ(j["best"]["numerical_checks"][2]["variant"], "nudged unknowns 1");
+    EXPECT_EQ(j["best"]["numerical_checks"][3]["path"], "unknowns");
+    EXPECT_EQ(j["best"]["numerical_checks"][3]["nudge_offsets"].size(), 5u);
+    // The summary gives the nudges as one range.
+    EXPECT_NE(reconstruction_summary(shaky, p.spec).find("2 nudges"), std::string::npos);
     EXPECT_GT(j["best"]["largest_numerical_change_m"].get<double>(), 1.0);
     EXPECT_NE(reconstruction_summary(shaky, p.spec).find("NOT ROBUST"), std::string::npos);
 }
@@ -156,6 +160,22 @@ TEST(ReconstructFake, NudgeVariantMovesEveryVariedUnknownInsideItsRange) {
     EXPECT_DOUBLE_EQ(moved.values[1].value, 1e-6 * 0.4);
     EXPECT_DOUBLE_EQ(moved.values[2].value, 5.0 + 1e-6 * 60.0);
     EXPECT_EQ(moved.values[3].value, 2.0);
+    // Four nudges: all up, all down, alternating from up, alternating from down.
+    const std::vector<NumericalVariant> four = nudge_variants(p.spec.unknowns, 4, 1e-6);
+    ASSERT_EQ(four.size(), 4u);
+    const double expected_sign[4][5] = {{1, 1, 1, 1, 1}, {-1, -1, -1, -1, -1}, {1, -1, 1, -1, 1}, {-1, 1, -1, 1, -1}};
+    for (int k = 0; k < 4; ++k) {
+        EXPECT_EQ(four[k].name, "nudged unknowns " + std::to_string(k + 1));
+        ASSERT_EQ(four[k].nudges.size(), 5u);
+        for (int u = 0; u < 5; ++u)
+            EXPECT_DOUBLE_EQ(four[k].nudges[u].offset,
+                             expected_sign[k][u] * 1e-6 * (p.spec.unknowns[u].max - p.spec.unknowns[u].min))
+                << k << " " << u;
+    }
+    // Down from the minimum is outside the range: that unknown moves up instead.
+    search::TrialPoint at_min;
+    at_min.values = {{"x", "initial.x", 0.0, -1, false}};
+    EXPECT_DOUBLE_EQ(with_variant(at_min, four[1]).values[0].value, 1e-6);
     // A resolution variant appends its setting instead.
     const search::TrialPoint half = with_variant(point, resolution_variants(0.004, 20)[0]);
     ASSERT_EQ(half.values.size(), point.values.size() + 1);
@@ -176,7 +196,7 @@ TEST(ReconstructFake, NudgeCheckMeasuresAnAnswerThatTheLastBitsDecide) {
     const PreparedCase p = testing::prepared(testing::truth_case());
     ReconstructOptions options;
     options.threads = 2;
-    options.numerical_variants = {nudge_variant(p.spec.unknowns)};
+    options.numerical_variants = nudge_variants(p.spec.unknowns, 1);
     const Reconstruction r = reconstruct(p.spec, evaluator_factory(p, noise_sensitive_fall), options);
     ASSERT_TRUE(r.best.has_value());
     ASSERT_EQ(r.numerical_checks.size(), 1u);
