@@ -55,7 +55,7 @@ json checks_json(const std::vector<NumericalCheck>& checks) {
         if (!c.variant.nudges.empty()) {
             json nudges = json::object();
             for (const UnknownNudge& n : c.variant.nudges) nudges[n.path] = n.offset;
-            check["nudge_offsets"] = nudges;  // path -> |offset| (subtracted where adding leaves the range)
+            check["nudge_offsets"] = nudges;  // path -> offset (reversed where it would leave the range)
         }
         out.push_back(std::move(check));
     }
