@@ -10,9 +10,11 @@
 #include "commands.hpp"
 #include "fallrecon/effects.hpp"
 #include "fallrecon/simulation.hpp"
+#include "io/atomic_file.hpp"
 #include "scene/case_body.hpp"
 #include "scene/case_json.hpp"
 #include "simulation_folder.hpp"
+#include "simulation_nudge.hpp"
 #include "text/text_table.hpp"
 
 namespace fallrecon::app {
@@ -22,8 +24,21 @@ struct SimulateOptions {
     std::string case_file;
     std::vector<std::string> overrides;
     std::string out;
+    int nudges = 0;
     bool quiet = false;
 };
+
+void print_nudge_summary(const NudgeSpread& spread, const std::filesystem::path& file) {
+    using reports::fixed;
+    std::size_t worst = 0;
+    for (std::size_t s = 1; s < spread.max_distance_m.size(); ++s)
+        if (!(spread.max_distance_m[s] <= spread.max_distance_m[worst])) worst = s;
+    std::cout << "nudged " << spread.runs.size() << " times (x, y by 1 nm, heading by 1e-9 rad): final centres of mass "
+              << "move by up to " << fixed(spread.max_distance_m[worst], 3) << " m (" << spread.segments[worst] << ")";
+    for (std::size_t s = 0; s < spread.segments.size(); ++s)
+        if (spread.segments[s] == "head") std::cout << ", head " << fixed(spread.max_distance_m[s], 3) << " m";
+    std::cout << "; wrote " << file.string() << "\n";
+}
 
 void print_summary(const SimulationResult& result, const std::filesystem::path& out) {
     using reports::fixed;
@@ -55,6 +70,11 @@ int run_simulate(const SimulateOptions& options) {
         print_summary(result, out);
         std::cout << "report: " << report.string() << "\n";
     }
+    if (options.nudges > 0) {
+        const NudgeSpread spread = nudge_spread(trial, result, options.nudges);
+        write_file_atomically(out / "nudge.json", nudge_spread_to_json(spread).dump(2) + "\n");
+        if (!options.quiet) print_nudge_summary(spread, out / "nudge.json");
+    }
     // An unstable trial is a result, not a crash; the status says so.
     return 0;
 }
@@ -70,6 +90,10 @@ Runner register_simulate_command(CLI::App& app) {
     command->add_option("--set", options->overrides,
                         "Override a case value, e.g. --set initial.push.speed=2.5 (repeatable)");
     command->add_option("--out", options->out, "Output directory")->required();
+    command->add_option("--nudge", options->nudges,
+                        "Also simulate the fall K more times with x, y moved by 1 nm and the heading by 1e-9 rad, "
+                        "and write how far each segment's end moves to DIR/nudge.json (default 0: off)")
+        ->check(CLI::NonNegativeNumber);
     command->add_flag("--quiet,-q", options->quiet, "Print no summary");
     return [options] { return run_simulate(*options); };
 }
