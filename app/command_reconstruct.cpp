@@ -37,7 +37,8 @@ int run_reconstruct(const ReconstructOptions& options) {
     run.output_dir = out.string();
     run.resume = options.resume;
     run.progress = search::make_stderr_progress(options.quiet);
-    run.numerical_variants = resolution_variants(prepared.c.settings.step_s, prepared.c.settings.solver_iterations);
+    run.numerical_variants = resolution_variants(prepared.c.settings.step_s, prepared.c.settings.solver_iterations,
+                                                 prepared.c.settings.contact_resolution);
     for (NumericalVariant& nudge : nudge_variants(prepared.spec.unknowns, kDefaultNudges))
         run.numerical_variants.push_back(std::move(nudge));
     install_interrupt_handler();

@@ -77,6 +77,7 @@ SchemaNode build_case_schema() {
                                {"joint_limits", boolean()},
                                {"passive_laws", boolean()},
                                {"contacts", boolean()},
+                               {"contact_resolution", number()},
                                {"rest", object({{"kinetic_energy_J", number()}, {"hold_s", number()}, {"min_time_s", number()}})},
                                {"energy_growth_tolerance_J", number()}})},
         {"effects", leaf(SchemaKind::raw_array)},

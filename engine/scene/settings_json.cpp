@@ -19,6 +19,9 @@ SimulationSettings read_settings(const Located& s) {
     r.joint_limits = s.boolean_or("joint_limits", r.joint_limits);
     r.passive_laws = s.boolean_or("passive_laws", r.passive_laws);
     r.contacts = s.boolean_or("contacts", r.contacts);
+    r.contact_resolution = s.number_or("contact_resolution", r.contact_resolution);
+    if (!(r.contact_resolution >= 0.0))
+        s.child("contact_resolution").fail("a contact resolution (largest h * rate per substep) >= 0, 0 for the default rule");
     if (s.has("rest")) {
         const Located rest = s.child("rest");
         r.rest.kinetic_energy_J = rest.number_or("kinetic_energy_J", r.rest.kinetic_energy_J);
@@ -44,6 +47,7 @@ nlohmann::json settings_to_json(const SimulationSettings& s) {
             {"joint_limits", s.joint_limits},
             {"passive_laws", s.passive_laws},
             {"contacts", s.contacts},
+            {"contact_resolution", s.contact_resolution},
             {"rest", {{"kinetic_energy_J", s.rest.kinetic_energy_J}, {"hold_s", s.rest.hold_s}, {"min_time_s", s.rest.min_time_s}}},
             {"energy_growth_tolerance_J", s.energy_growth_tolerance_J}};
 }

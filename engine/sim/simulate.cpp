@@ -143,6 +143,7 @@ private:
     // Segments whose contact with some surface is faster than the impact
     // substeps resolve, and that contact's rate (1/s).
     std::vector<std::pair<int, double>> stiff_contacts_;
+    double contact_rate_step_ = 0.0;  // largest h * rate per substep for them
     Vec3 gravity_;
     int n_dofs_ = 0;
     int head_ = -1;
@@ -361,13 +362,23 @@ bool Trial::impact_ahead(double h) const {
 
 // A contact's rate: the undamped frequency sqrt(k/m) of the segment on it,
 // or, overdamped, its slow decay rate w (zeta - sqrt(zeta^2 - 1)) (about k/c).
-// Substeps of at most contact_rate_step / rate resolve it. The fixed
-// impact_substeps already resolve every default pair (2e5 N/m, 2e3 N s/m:
-// at most 150 /s, 0.15 per substep of 1/960 s); a stiffer one, such as a
-// dummy head's skin calibrated on a drop test (about 1000 /s), needs about
-// 20 (docs/effects.md).
+// Substeps of at most contact_rate_step / rate resolve it. By default the
+// fixed impact_substeps are taken to resolve the default pair (2e5 N/m,
+// 2e3 N s/m: at most 150 /s, 0.15 per substep of 1/960 s) and only a stiffer
+// one, such as a dummy head's skin calibrated on a drop test (about
+// 1000 /s), gets more (about 20, docs/effects.md). That leaves a foot dragged
+// over the slab by a shove at h * rate 0.44 outside impacts, where the
+// friction under it is what makes the fall depend on the step; the case's
+// contact_resolution resolves every such contact (docs/engine.md,
+// "Resolved contacts").
 void Trial::find_stiff_contacts() {
-    if (!settings_.contacts || !options_.adaptive_substeps || !(options_.contact_rate_step > 0.0)) return;
+    // The case's contact_resolution, when set, applies to every contact that
+    // needs more than one step; the default rule only to those that need more
+    // than the fixed impact substeps.
+    const bool resolve_all = settings_.contact_resolution > 0.0;
+    contact_rate_step_ = resolve_all ? settings_.contact_resolution : options_.contact_rate_step;
+    const double substeps_needed_beyond = resolve_all ? 1.0 : static_cast<double>(options_.impact_substeps);
+    if (!settings_.contacts || !options_.adaptive_substeps || !(contact_rate_step_ > 0.0)) return;
     const double h = settings_.step_s;
     for (std::size_t s = 0; s < body_.segments.size(); ++s) {
         const double m = body_.segments[s].mass_kg;
@@ -380,7 +391,7 @@ void Trial::find_stiff_contacts() {
             const double zeta = p.damping_N_s_per_m / (2.0 * std::sqrt(p.stiffness_N_per_m * m));
             rate = std::max(rate, zeta <= 1.0 ? w : w * (zeta - std::sqrt(zeta * zeta - 1.0)));
         }
-        if (h * rate / options_.contact_rate_step > options_.impact_substeps)
+        if (h * rate / contact_rate_step_ > substeps_needed_beyond)
             stiff_contacts_.emplace_back(static_cast<int>(s), rate);
     }
 }
@@ -730,7 +741,7 @@ SimulationResult Trial::run() {
         int n = substep ? options_.impact_substeps : 1;
         if (!stiff_contacts_.empty())
             if (const double rate = stiff_contact_rate(h); rate > 0.0)
-                n = std::max(n, static_cast<int>(std::ceil(h * rate / options_.contact_rate_step)));
+                n = std::max(n, static_cast<int>(std::ceil(h * rate / contact_rate_step_)));
         if (n > 1) ++substeps_taken_;
         step_peak_contact_force_ = 0.0;
         for (int k = 0; k < n; ++k) do_step(h / n);
@@ -791,6 +802,7 @@ SimulationResult Trial::run() {
     result.settings["joint_limits"] = settings_.joint_limits;
     result.settings["passive_laws"] = settings_.passive_laws;
     result.settings["contacts"] = settings_.contacts;
+    result.settings["contact_resolution"] = settings_.contact_resolution;
     result.settings["rest.kinetic_energy_J"] = settings_.rest.kinetic_energy_J;
     result.settings["rest.hold_s"] = settings_.rest.hold_s;
     result.settings["rest.min_time_s"] = settings_.rest.min_time_s;
@@ -800,6 +812,9 @@ SimulationResult Trial::run() {
     result.settings["engine.impact_speed_m_s"] = options_.impact_speed_m_s;
     result.settings["engine.impact_force_body_weights"] = options_.impact_force_body_weights;
     result.settings["engine.stop_rate_rad_s"] = options_.stop_rate_rad_s;
+    result.settings["engine.contact_rate_step"] = options_.contact_rate_step;
+    result.settings["engine.effective_contact_rate_step"] = contact_rate_step_;
+    result.settings["engine.stiff_contact_segments"] = static_cast<double>(stiff_contacts_.size());
     result.settings["engine.spring_theta"] = options_.spring_theta;
     result.settings["engine.inverse_inertia_refresh_steps"] = options_.inverse_inertia_refresh_steps;
     result.settings["engine.substepped_base_steps"] = static_cast<double>(substeps_taken_);

@@ -162,6 +162,15 @@ struct SimulationSettings {
     bool joint_limits = true;
     bool passive_laws = true;
     bool contacts = true;
+    // How finely contacts are resolved, as the largest h * rate allowed per
+    // (sub)step for every contact that is loaded or about to be reached
+    // (rate: the segment's frequency on the contact law, or its slow decay
+    // rate when overdamped). 0: the default rule, which substeps impacts and
+    // only the contacts that would need more than 4 substeps of h * rate 0.2.
+    // 0.05 converges the stairwell design's final poses to a median 7.9 cm
+    // between h and h/2 (1.01 m with 0) at about 5.5 times the cost
+    // (docs/engine.md, "Resolved contacts").
+    double contact_resolution = 0.0;
     RestCriterion rest;
     // Energy growth beyond this (J, relative to the energy put in) flags the trial unstable.
     double energy_growth_tolerance_J = 5.0;

@@ -107,8 +107,9 @@ static void numerical_checks_table(HtmlPage& page, const json& best) {
                         valid ? number_cell(c["change_m"].get<double>(), 4, "check_change:" + variant) : text_cell("-")});
     }
     page.paragraph("The same initial conditions simulated again with half the step, with twice the solver "
-                   "iterations, and with every unknown moved by a part in a billion of its range, far below "
-                   "anything the evidence could resolve. A change comparable to the tolerance means the fit "
+                   "iterations, with every contact resolved in time (the setting at which the stairwell "
+                   "design converges in the step), and with every unknown moved by a part in a billion of its "
+                   "range, far below anything the evidence could resolve. A change comparable to the tolerance means the fit "
                    "depends on the numerical resolution or is decided by the fall's own sensitivity, not only "
                    "on the evidence (docs/engine.md, convergence).", "note");
     page.table({"variant", "setting", "objective (m)", "change (m)"}, rows, "numerical-checks");

@@ -33,7 +33,7 @@ struct UnknownNudge {
 };
 
 struct NumericalVariant {
-    std::string name;  // "half step", "twice the solver iterations", "nudged unknowns"
+    std::string name;  // "half step", "twice the solver iterations", "resolved contacts", "nudged unknowns 1"
     std::string path;  // case path it sets, e.g. "simulation.step_s"; "unknowns" for a nudge
     double value = 0.0;  // the value it sets; for a nudge, the fraction of each range
     std::vector<UnknownNudge> nudges;  // non-empty: the variant moves the unknowns instead of setting `path`
@@ -49,8 +49,14 @@ struct NumericalCheck {
     double change = 0.0;  // objective under the variant minus the fit's own (valid outcomes only)
 };
 
-// The variants of a case run at step `step_s` with `iterations` solver iterations.
-std::vector<NumericalVariant> resolution_variants(double step_s, int iterations);
+// The variants of a case run at step `step_s` with `iterations` solver
+// iterations and contact resolution `contact_resolution` (0: the engine's
+// default rule): half the step, twice the iterations, and the contacts
+// resolved (to h * rate 0.05, or to half the case's own resolution when it
+// sets one), the resolution at which the stairwell design's final poses
+// converge in the step (docs/engine.md, "Resolved contacts").
+std::vector<NumericalVariant> resolution_variants(double step_s, int iterations, double contact_resolution = 0.0);
+constexpr double kResolvedContacts = 0.05;
 
 // Every unknown moved by `fraction` of its range (unknowns with min == max stay).
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);

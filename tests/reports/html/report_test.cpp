@@ -97,11 +97,13 @@ TEST(Report, StairwellReconstructionReportEqualsReconstructionJson) {
         EXPECT_EQ(data_value(html, "supported:" + name), h["supported"].get<bool>() ? "true" : "false");
         EXPECT_EQ(data_value(html, "robust:" + name), h["verdict_robust"].get<bool>() ? "true" : "false");
     }
-    // The best fit simulated again at half the step, twice the iterations and
-    // with its unknowns nudged, as reconstruct measured it.
-    ASSERT_EQ(r["best"]["numerical_checks"].size(), 6u);
-    EXPECT_EQ(r["best"]["numerical_checks"][2]["variant"], "nudged unknowns 1");
-    EXPECT_EQ(r["best"]["numerical_checks"][5]["variant"], "nudged unknowns 4");
+    // The best fit simulated again at half the step, twice the iterations,
+    // with resolved contacts and with its unknowns nudged, as reconstruct
+    // measured it.
+    ASSERT_EQ(r["best"]["numerical_checks"].size(), 7u);
+    EXPECT_EQ(r["best"]["numerical_checks"][2]["variant"], "resolved contacts");
+    EXPECT_EQ(r["best"]["numerical_checks"][3]["variant"], "nudged unknowns 1");
+    EXPECT_EQ(r["best"]["numerical_checks"][6]["variant"], "nudged unknowns 4");
     for (const json& c : r["best"]["numerical_checks"]) {
         const std::string variant = c["variant"].get<std::string>();
         EXPECT_EQ(value_of(html, "check_value:" + variant), c["value"].get<double>());

@@ -99,22 +99,31 @@ TEST(ReconstructFake, NumericalChecksReportTheBestAndEveryVerdictUnderAFinerReso
     ReconstructOptions options;
     options.threads = 2;
     options.numerical_variants = resolution_variants(p.c.settings.step_s, p.c.settings.solver_iterations);
-    ASSERT_EQ(options.numerical_variants.size(), 2u);
+    ASSERT_EQ(options.numerical_variants.size(), 3u);
     EXPECT_EQ(options.numerical_variants[0].path, "simulation.step_s");
     EXPECT_DOUBLE_EQ(options.numerical_variants[0].value, 0.5 * p.c.settings.step_s);
+    EXPECT_EQ(options.numerical_variants[2].name, "resolved contacts");
+    EXPECT_EQ(options.numerical_variants[2].path, "simulation.contact_resolution");
+    EXPECT_DOUBLE_EQ(options.numerical_variants[2].value, 0.05);
+    // A case that resolves its contacts already is checked at twice that resolution.
+    const NumericalVariant finer = resolution_variants(0.004, 20, 0.02)[2];
+    EXPECT_EQ(finer.name, "contacts twice as finely resolved");
+    EXPECT_DOUBLE_EQ(finer.value, 0.01);
+    EXPECT_DOUBLE_EQ(resolution_variants(0.004, 20, 0.2)[2].value, 0.05);
     for (NumericalVariant& nudge : nudge_variants(p.spec.unknowns, 2)) options.numerical_variants.push_back(nudge);
 
     // An engine whose answer does not depend on the resolution and is smooth in
     // its inputs: no change beyond the nudge itself, every verdict robust.
     const Reconstruction steady = reconstruct(p.spec, evaluator_factory(p, testing::fake_fall), options);
     ASSERT_TRUE(steady.best.has_value());
-    ASSERT_EQ(steady.numerical_checks.size(), 4u);
+    ASSERT_EQ(steady.numerical_checks.size(), 5u);
     for (const NumericalCheck& c : steady.numerical_checks) {
         EXPECT_EQ(c.outcome.status, "ok");
         EXPECT_LT(std::abs(c.change), 1e-6) << c.variant.name;
     }
     EXPECT_EQ(steady.numerical_checks[0].change, 0.0);
     EXPECT_EQ(steady.numerical_checks[1].change, 0.0);
+    EXPECT_EQ(steady.numerical_checks[2].change, 0.0);
     for (const HypothesisResult& h : steady.hypotheses) EXPECT_TRUE(h.verdict_robust) << h.name;
 
     // One whose answer moves at half the step: the best's change is measured, and
@@ -122,20 +131,22 @@ TEST(ReconstructFake, NumericalChecksReportTheBestAndEveryVerdictUnderAFinerReso
     const Reconstruction shaky = reconstruct(p.spec, evaluator_factory(p, step_sensitive_fall), options);
     ASSERT_TRUE(shaky.best.has_value());
     EXPECT_EQ(shaky.best->outcome.objective, steady.best->outcome.objective);
-    ASSERT_EQ(shaky.numerical_checks.size(), 4u);
+    ASSERT_EQ(shaky.numerical_checks.size(), 5u);
     EXPECT_GT(shaky.numerical_checks[0].change, 1.0);
     EXPECT_EQ(shaky.numerical_checks[1].change, 0.0);
-    EXPECT_LT(std::abs(shaky.numerical_checks[2].change), 1e-6);
+    EXPECT_EQ(shaky.numerical_checks[2].change, 0.0);
     EXPECT_LT(std::abs(shaky.numerical_checks[3].change), 1e-6);
+    EXPECT_LT(std::abs(shaky.numerical_checks[4].change), 1e-6);
     EXPECT_GT(largest_change(shaky.numerical_checks), 1.0);
     const HypothesisResult& pushed = hypothesis(shaky, "pushed");
     ASSERT_TRUE(pushed.supported);
     EXPECT_FALSE(pushed.verdict_robust);
     const nlohmann::json j = reconstruction_to_json(shaky, p.spec, RunRecord{});
-    EXPECT_EQ(j["best"]["numerical_checks"].size(), 4u);
-    EXPECT_EQ(j["best"]["numerical_checks"][2]["variant"], "nudged unknowns 1");
-    EXPECT_EQ(j["best"]["numerical_checks"][3]["path"], "unknowns");
-    EXPECT_EQ(j["best"]["numerical_checks"][3]["nudge_offsets"].size(), 5u);
+    EXPECT_EQ(j["best"]["numerical_checks"].size(), 5u);
+    EXPECT_EQ(j["best"]["numerical_checks"][2]["variant"], "resolved contacts");
+    EXPECT_EQ(j["best"]["numerical_checks"][3]["variant"], "nudged unknowns 1");
+    EXPECT_EQ(j["best"]["numerical_checks"][4]["path"], "unknowns");
+    EXPECT_EQ(j["best"]["numerical_checks"][4]["nudge_offsets"].size(), 5u);
     // The summary gives the nudges as one range.
     EXPECT_NE(reconstruction_summary(shaky, p.spec).find("2 nudges"), std::string::npos);
     EXPECT_GT(j["best"]["largest_numerical_change_m"].get<double>(), 1.0);

@@ -1,0 +1,73 @@
+// simulation.contact_resolution: every loaded or near contact substepped to
+// h * rate <= the setting. On the stairwell a 5 m/s shove drags the feet over
+// the slab; under the default rule that contact runs at h * rate 0.44 and the
+// friction under it makes the fall depend on the step (docs/engine.md,
+// "Resolved contacts").
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "fallrecon/error.hpp"
+#include "fallrecon/simulation.hpp"
+#include "scene/case_body.hpp"
+#include "scene/case_json.hpp"
+
+namespace fallrecon {
+namespace {
+
+const std::string kStairwell = std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json";
+
+std::string exact(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    return buffer;
+}
+
+// The first 0.3 s of a moderate shove (the feet leave the slab by 0.2 s).
+SimulationResult shove(double resolution, double step_s) {
+    const Case c = load_case(kStairwell, {"initial.x=0.5", "initial.y=-0.05", "initial.heading_deg=90",
+                                          "initial.push.speed=-5.05", "initial.angular_velocity_deg_s.2=0",
+                                          "simulation.max_time_s=0.3", "simulation.step_s=" + exact(step_s),
+                                          "simulation.contact_resolution=" + exact(resolution)});
+    return simulate(build_case_body(c), c.scene, c.initial, c.settings);
+}
+
+double largest_com_distance(const SimulationResult& a, const SimulationResult& b) {
+    double d = 0.0;
+    for (std::size_t s = 0; s < a.final_segments.size(); ++s)
+        d = std::max(d, (a.final_segments[s].com_m - b.final_segments[s].com_m).norm());
+    return d;
+}
+
+TEST(ContactResolution, ResolvedContactsMakeTheShoveIndependentOfTheStep) {
+    const double h = 1.0 / 240.0;
+    const SimulationResult coarse = shove(0.0, h), coarse_half = shove(0.0, h / 2);
+    const SimulationResult resolved = shove(0.05, h), resolved_half = shove(0.05, h / 2);
+    for (const SimulationResult* r : {&coarse, &coarse_half, &resolved, &resolved_half})
+        ASSERT_EQ(r->status, TrialStatus::time_limit) << r->status_reason;
+    // Measured: 4.1 cm under the default rule, 0.06 cm resolved.
+    EXPECT_GT(largest_com_distance(coarse, coarse_half), 0.02);
+    EXPECT_LT(largest_com_distance(resolved, resolved_half), 0.005);
+    // The price: substeps while the feet are on the slab.
+    EXPECT_GT(resolved.steps, 3 * coarse.steps);
+    EXPECT_EQ(resolved.settings.at("contact_resolution"), 0.05);
+    EXPECT_EQ(resolved.settings.at("engine.effective_contact_rate_step"), 0.05);
+    EXPECT_EQ(coarse.settings.at("engine.effective_contact_rate_step"), coarse.settings.at("engine.contact_rate_step"));
+}
+
+TEST(ContactResolution, ANegativeResolutionIsRejectedWithItsPath) {
+    try {
+        load_case(kStairwell, {"simulation.contact_resolution=-0.1"});
+        FAIL() << "accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("simulation.contact_resolution"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(">= 0"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace fallrecon
