@@ -6,18 +6,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include "search/reconstruct/numerical_check.hpp"
+
 namespace fallrecon::app {
-
-namespace {
-
-// Sign of the nudge of coordinate j (x, y, heading) in nudge k: the same
-// patterns as reconstruct's nudged unknowns.
-double sign_of(int k, unsigned j) {
-    const unsigned negative = (k & 1u) ^ ((k >> 1) & j & 1u) ^ ((k >> 2) & (j >> 1) & 1u);
-    return negative ? -1.0 : 1.0;
-}
-
-}  // namespace
 
 NudgeSpread nudge_spread(const CaseTrial& trial, const SimulationResult& reference, int count) {
     NudgeSpread spread;
@@ -25,9 +16,9 @@ NudgeSpread nudge_spread(const CaseTrial& trial, const SimulationResult& referen
     spread.runs.resize(static_cast<std::size_t>(std::max(0, count)));
     tbb::parallel_for(0, count, [&](int k) {
         NudgedRun& run = spread.runs[static_cast<std::size_t>(k)];
-        run.dx_m = sign_of(k, 0) * spread.position_m;
-        run.dy_m = sign_of(k, 1) * spread.position_m;
-        run.dheading_rad = sign_of(k, 2) * spread.heading_rad;
+        run.dx_m = reconstruct::nudge_sign(k, 0) * spread.position_m;
+        run.dy_m = reconstruct::nudge_sign(k, 1) * spread.position_m;
+        run.dheading_rad = reconstruct::nudge_sign(k, 2) * spread.heading_rad;
         InitialConditions initial = trial.initial;
         initial.x_m += run.dx_m;
         initial.y_m += run.dy_m;

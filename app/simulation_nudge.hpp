@@ -32,7 +32,8 @@ struct NudgeSpread {
 };
 
 // `count` nudged runs of `trial` (sign patterns of (x, y, heading): + + +,
-// - - -, + - +, - + -, then further patterns), in parallel, each compared with
+// - - -, + - +, - + -, then further patterns, as reconstruct's nudges:
+// reconstruct::nudge_sign), in parallel, each compared with
 // `reference` (the unmoved run of the same trial).
 NudgeSpread nudge_spread(const CaseTrial& trial, const SimulationResult& reference, int count);
 

@@ -25,17 +25,18 @@ NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double frac
     return v;
 }
 
+double nudge_sign(int k, std::size_t j) {
+    const unsigned u = static_cast<unsigned>(k), bit = static_cast<unsigned>(j);
+    const unsigned negative = (u & 1u) ^ ((u >> 1) & bit & 1u) ^ ((u >> 2) & (bit >> 1) & 1u) ^ ((u >> 3) & (bit >> 2) & 1u);
+    return negative ? -1.0 : 1.0;
+}
+
 std::vector<NumericalVariant> nudge_variants(const std::vector<Unknown>& unknowns, int count, double fraction) {
     std::vector<NumericalVariant> out;
     for (int k = 0; k < count; ++k) {
         NumericalVariant v = nudge_variant(unknowns, fraction);
         v.name += " " + std::to_string(k + 1);
-        for (std::size_t j = 0; j < v.nudges.size(); ++j) {
-            const unsigned bit = static_cast<unsigned>(j);
-            const unsigned negative = (k & 1u) ^ ((k >> 1) & bit & 1u) ^ ((k >> 2) & (bit >> 1) & 1u) ^
-                                      ((k >> 3) & (bit >> 2) & 1u);
-            if (negative) v.nudges[j].offset = -v.nudges[j].offset;
-        }
+        for (std::size_t j = 0; j < v.nudges.size(); ++j) v.nudges[j].offset *= nudge_sign(k, j);
         out.push_back(std::move(v));
     }
     return out;

@@ -8,12 +8,11 @@
 //
 // Further variants keep the resolution and move every unknown by one part in
 // 1e9 of its range, in a few sign patterns: a difference no evidence could
-// ever resolve. Falls with
-// several contacts amplify even that: on the stairwell design a nudge of 1e-9
-// moves the final pose by a median 3.6 cm (P90 0.79 m; docs/engine.md,
-// "Convergence"), so the nudge measures how far the model itself determines
-// the fit at all, and a verdict that flips under one of them is decided by
-// noise.
+// ever resolve. Falls with several contacts amplify even that: on the
+// stairwell design a nudge of 1e-9 moves the final pose by a median 3.6 cm
+// (P90 0.79 m; docs/engine.md, "Convergence"), so the nudge measures how far
+// the model itself determines the fit at all, and a verdict that flips under
+// one of them is decided by noise.
 
 #include <string>
 #include <vector>
@@ -60,6 +59,10 @@ constexpr double kResolvedContacts = 0.05;
 
 // Every unknown moved by `fraction` of its range (unknowns with min == max stay).
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);
+
+// The sign (+1 or -1) of coordinate j in nudge k (0-based): all +, all -,
+// alternating from +, alternating from -, then further patterns.
+double nudge_sign(int k, std::size_t j);
 
 // `count` nudges named "nudged unknowns 1".."count", each unknown j moved by
 // +-fraction of its range with signs that differ between the nudges: all +,
