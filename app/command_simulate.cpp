@@ -1,6 +1,7 @@
 // fallrecon simulate: one fall from a case, written to DIR/result.json and
 // DIR/trajectory.csv, with a short summary on stdout.
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -30,11 +31,19 @@ struct SimulateOptions {
 
 void print_nudge_summary(const NudgeSpread& spread, const std::filesystem::path& file) {
     using reports::fixed;
-    std::size_t worst = 0;
-    for (std::size_t s = 1; s < spread.max_distance_m.size(); ++s)
-        if (!(spread.max_distance_m[s] <= spread.max_distance_m[worst])) worst = s;
-    std::cout << "nudged " << spread.runs.size() << " times (x, y by 1 nm, heading by 1e-9 rad): final centres of mass "
-              << "move by up to " << fixed(spread.max_distance_m[worst], 3) << " m (" << spread.segments[worst] << ")";
+    // The segment that moved most; NaN (no valid nudged run) never wins.
+    std::size_t worst = spread.max_distance_m.size();
+    for (std::size_t s = 0; s < spread.max_distance_m.size(); ++s)
+        if (!std::isnan(spread.max_distance_m[s]) &&
+            (worst == spread.max_distance_m.size() || spread.max_distance_m[s] > spread.max_distance_m[worst]))
+            worst = s;
+    std::cout << "nudged " << spread.runs.size() << " times (x, y by 1 nm, heading by 1e-9 rad): ";
+    if (worst == spread.max_distance_m.size()) {
+        std::cout << "no nudged run ended valid; wrote " << file.string() << "\n";
+        return;
+    }
+    std::cout << "final centres of mass move by up to " << fixed(spread.max_distance_m[worst], 3) << " m ("
+              << spread.segments[worst] << ")";
     for (std::size_t s = 0; s < spread.segments.size(); ++s)
         if (spread.segments[s] == "head") std::cout << ", head " << fixed(spread.max_distance_m[s], 3) << " m";
     std::cout << "; wrote " << file.string() << "\n";

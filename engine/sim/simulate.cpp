@@ -140,8 +140,8 @@ private:
     std::vector<EllipsoidGeometry> geometry_;
     std::vector<Mat3> surface_rotation_;  // boxes: world from box frame
     std::vector<SegmentMotion> motion_;   // per segment, before the step (speculative contacts)
-    // Segments whose contact with some surface is faster than the impact
-    // substeps resolve, and that contact's rate (1/s).
+    // Segments whose contact with some surface is faster than the substep
+    // rule lets go unresolved (find_stiff_contacts), and that contact's rate (1/s).
     std::vector<std::pair<int, double>> stiff_contacts_;
     double contact_rate_step_ = 0.0;  // largest h * rate per substep for them
     Vec3 gravity_;
