@@ -38,6 +38,7 @@
 #include "scene/case_json.hpp"
 #include "scene/overrides.hpp"
 #include "search/designs.hpp"
+#include "search/reconstruct/numerical_check.hpp"
 
 namespace fallrecon::app {
 namespace {
@@ -205,12 +206,9 @@ struct RunSetting {
     const char* name;
     double step_s;
     int iterations;
-    double nudge = 0.0;  // every unknown moved by this fraction of its range
+    double nudge = 0.0;  // every unknown moved by this fraction of its range (reconstruct's nudge size)
 };
 
-// Small enough to be no physical difference (1 nm of position, 2e-7 deg of
-// heading on the stairwell's ranges), large enough to survive rounding.
-constexpr double kNudgeFraction = 1e-9;
 
 struct RunOutcome {
     std::string status;
@@ -289,7 +287,7 @@ int run_convergence(ConvergenceOptions options) {
     const double h = base_case.settings.step_s;
     const int n = base_case.settings.solver_iterations;
     const RunSetting settings[] = {
-        {"h_N", h, n}, {"half_h_N", 0.5 * h, n}, {"h_2N", h, 2 * n}, {"h_N_nudged", h, n, kNudgeFraction}};
+        {"h_N", h, n}, {"half_h_N", 0.5 * h, n}, {"h_2N", h, 2 * n}, {"h_N_nudged", h, n, reconstruct::kNudgeFraction}};
     constexpr int kSettings = 4;
     const std::size_t trials = design.points.size();
     std::vector<std::vector<RunOutcome>> runs(trials, std::vector<RunOutcome>(kSettings));
