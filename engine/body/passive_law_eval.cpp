@@ -18,8 +18,11 @@ LawSample evaluate_linear(const LinearLaw& law, double q) {
     return {-k * q, k};
 }
 
-LawSample evaluate_spline(const SplineLaw& law, double q) {
-    const SplineSample s = evaluate_natural_cubic_spline(law.angles_rad, law.torques_Nm, q);
+LawSample evaluate_spline(const SplineLaw& law, double q, std::span<const double> second_derivatives) {
+    const SplineSample s =
+        second_derivatives.size() == law.angles_rad.size() && law.torques_Nm.size() == law.angles_rad.size()
+            ? evaluate_natural_cubic_spline(law.angles_rad, law.torques_Nm, second_derivatives, q)
+            : evaluate_natural_cubic_spline(law.angles_rad, law.torques_Nm, q);
     return {s.value, -s.slope};
 }
 
@@ -97,12 +100,13 @@ StopSample nonlinear_stop(double g0, double k_limit, const HardStop& stop, doubl
 
 }  // namespace
 
-LawSample evaluate_curve(const LawCurve& curve, double q_rad, std::span<const double> inputs_rad) {
+LawSample evaluate_curve(const LawCurve& curve, double q_rad, std::span<const double> inputs_rad,
+                         std::span<const double> spline_second_derivatives) {
     return std::visit(
         [&](const auto& law) -> LawSample {
             using T = std::decay_t<decltype(law)>;
             if constexpr (std::is_same_v<T, LinearLaw>) return evaluate_linear(law, q_rad);
-            else if constexpr (std::is_same_v<T, SplineLaw>) return evaluate_spline(law, q_rad);
+            else if constexpr (std::is_same_v<T, SplineLaw>) return evaluate_spline(law, q_rad, spline_second_derivatives);
             else return evaluate_exponential(law, q_rad, inputs_rad);
         },
         curve);
@@ -110,10 +114,10 @@ LawSample evaluate_curve(const LawCurve& curve, double q_rad, std::span<const do
 
 bool is_linear(const PassiveLaw& law) { return std::holds_alternative<LinearLaw>(law.curve); }
 
-LawSample evaluate_law(const PassiveLaw& law, const DofRange& range, double q_rad,
-                       std::span<const double> inputs_rad) {
+LawSample evaluate_law(const PassiveLaw& law, const DofRange& range, double q_rad, std::span<const double> inputs_rad,
+                       std::span<const double> spline_second_derivatives) {
     auto curve_with_offset = [&](double q) {
-        LawSample s = evaluate_curve(law.curve, q, inputs_rad);
+        LawSample s = evaluate_curve(law.curve, q, inputs_rad, spline_second_derivatives);
         s.torque_Nm -= law.offset_Nm;
         return s;
     };

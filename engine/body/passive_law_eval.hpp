@@ -16,12 +16,16 @@ namespace fallrecon {
 // count as 0 (the standing pose).
 // The result includes the hard stop beyond `range` and the law's offset.
 // Torque and stiffness are finite for every finite q_rad and inputs.
+// spline_second_derivatives: for a SplineLaw, its knots' second derivatives
+// solved once (natural_spline_second_derivatives, body/spline.hpp) so that a
+// per-step caller does not solve them on every call; empty: solved here.
 LawSample evaluate_law(const PassiveLaw& law, const DofRange& range, double q_rad,
-                       std::span<const double> inputs_rad = {});
+                       std::span<const double> inputs_rad = {}, std::span<const double> spline_second_derivatives = {});
 
 // The curve alone: no hard stop, no offset. Throws std::invalid_argument for
 // a malformed curve (see law_problem).
-LawSample evaluate_curve(const LawCurve& curve, double q_rad, std::span<const double> inputs_rad = {});
+LawSample evaluate_curve(const LawCurve& curve, double q_rad, std::span<const double> inputs_rad = {},
+                         std::span<const double> spline_second_derivatives = {});
 
 bool is_linear(const PassiveLaw& law);
 

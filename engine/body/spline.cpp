@@ -52,12 +52,24 @@ void natural_second_derivatives(std::span<const double> x, std::span<const doubl
 // Knot counts up to this use stack storage; published curves have tens of knots.
 constexpr std::size_t kStackKnots = 128;
 
-}  // namespace
-
-SplineSample evaluate_natural_cubic_spline(std::span<const double> x, std::span<const double> y, double at) {
+void check_knots(std::span<const double> x, std::span<const double> y) {
     if (const std::string problem = spline_knots_problem(x, y); !problem.empty()) {
         throw std::invalid_argument("natural cubic spline needs " + problem);
     }
+}
+
+}  // namespace
+
+std::vector<double> natural_spline_second_derivatives(std::span<const double> x, std::span<const double> y) {
+    check_knots(x, y);
+    const std::size_t n = x.size();
+    std::vector<double> m(n), diag(n), rhs(n);
+    natural_second_derivatives(x, y, m, diag, rhs);
+    return m;
+}
+
+SplineSample evaluate_natural_cubic_spline(std::span<const double> x, std::span<const double> y, double at) {
+    check_knots(x, y);
     const std::size_t n = x.size();
     std::array<double, 3 * kStackKnots> stack{};
     std::vector<double> heap;
@@ -68,7 +80,12 @@ SplineSample evaluate_natural_cubic_spline(std::span<const double> x, std::span<
     }
     const std::span<double> m = storage.subspan(0, n);
     natural_second_derivatives(x, y, m, storage.subspan(n, n), storage.subspan(2 * n, n));
+    return evaluate_natural_cubic_spline(x, y, m, at);
+}
 
+SplineSample evaluate_natural_cubic_spline(std::span<const double> x, std::span<const double> y,
+                                           std::span<const double> m, double at) {
+    const std::size_t n = x.size();
     auto slope_at_knot = [&](std::size_t segment, bool right_end) {
         const double h = x[segment + 1] - x[segment];
         const double secant = (y[segment + 1] - y[segment]) / h;

@@ -14,6 +14,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include "sim/ellipsoid_shape.hpp"
+#include "sim/separated_pair_culling.hpp"
 
 namespace fallrecon {
 namespace {
@@ -141,6 +142,7 @@ btDefaultCollisionConstructionInfo small_pools() {
     btDefaultCollisionConstructionInfo info;
     info.m_defaultMaxPersistentManifoldPoolSize = 256;
     info.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+    info.m_customCollisionAlgorithmMaxElementSize = SeparationCullingCreateFunc::algorithm_size();
     return info;
 }
 
@@ -159,6 +161,8 @@ struct BulletWorld::Impl {
     SimulationSettings settings;
     EngineConstants constants;
     btDefaultCollisionConfiguration configuration{small_pools()};
+    SeparationCullingStats culling_stats;
+    SeparationCullingCreateFunc culling{configuration, &culling_stats};  // outlives the dispatcher's pairs
     btCollisionDispatcher dispatcher{&configuration};
     btDbvtBroadphase broadphase;
     FallConstraintSolver solver;
@@ -193,6 +197,7 @@ BulletWorld::BulletWorld(const BodyModel& body, const MultibodyLayout& layout, c
                          const SimulationSettings& settings, const EngineConstants& constants)
     : impl_(std::make_unique<Impl>(body, scene, settings, constants)) {
     Impl& w = *impl_;
+    if (constants.cull_separated_pairs) w.culling.install(w.dispatcher);
     w.broadphase.getOverlappingPairCache()->setOverlapFilterCallback(&w.filter);
     w.world = std::make_unique<FallDynamicsWorld>(&w.dispatcher, &w.broadphase, &w.solver, &w.configuration, this);
     w.world->setGravity(bt(scene.gravity_m_s2));
@@ -507,6 +512,11 @@ void BulletWorld::record_settings(std::map<std::string, double>& numbers,
     numbers["multibody.contact_rows_rewritten_steps"] = w.solver.rewritten_steps();
     numbers["collision.ellipsoid_margin_m"] = w.constants.collision_margin_m;
     numbers["collision.box_margin_m"] = w.constants.box_margin_m;
+    numbers["collision.separating_axis_culling"] = w.constants.cull_separated_pairs ? 1 : 0;
+    // Pair tests (ellipsoid-ellipsoid, ellipsoid-box) a separating axis
+    // answered, and those Bullet's GJK ran, over the trial.
+    numbers["collision.pair_tests_culled"] = static_cast<double>(w.culling_stats.culled);
+    numbers["collision.pair_tests_run"] = static_cast<double>(w.culling_stats.delegated);
     numbers["collision.self_collision_excluded_pairs"] = static_cast<double>(excluded_pairs_.size());
     numbers["contact.body_stiffness_N_per_m"] = w.constants.body_contact_stiffness_N_per_m;
     numbers["contact.body_damping_N_s_per_m"] = w.constants.body_contact_damping_N_s_per_m;

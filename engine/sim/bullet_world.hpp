@@ -70,6 +70,10 @@ struct EngineConstants {
     // of built by Bullet for M and rewritten (the same rows, without
     // Bullet's articulated solve per row; sim/fall_contact_rows.cpp).
     bool direct_contact_rows = true;
+    // Bullet's GJK skipped for ellipsoid-ellipsoid and ellipsoid-box pairs
+    // a separating axis proves farther apart than any contact Bullet keeps
+    // (sim/separated_pair_culling.hpp); bit-identical results, less work.
+    bool cull_separated_pairs = true;
     DummyLinkProperties dummy;
 };
 

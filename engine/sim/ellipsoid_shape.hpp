@@ -32,6 +32,7 @@ public:
 
     const btVector3& semi_axes() const { return semi_axes_; }
     const btVector3& core_semi_axes() const { return core_; }
+    const btTransform& pose() const { return pose_; }
 
 private:
     btVector3 semi_axes_;

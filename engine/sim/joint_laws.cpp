@@ -4,6 +4,7 @@
 #include <span>
 
 #include "body/passive_law_eval.hpp"
+#include "body/spline.hpp"
 #include "fallrecon/error.hpp"
 
 namespace fallrecon {
@@ -20,6 +21,8 @@ JointLaws::JointLaws(const BodyModel& body, const MultibodyLayout& layout, LawSw
         out.range = dof.range;
         out.damping_Nm_s_per_rad = dof.damping_Nm_s_per_rad;
         out.inputs = {i};
+        if (const auto* spline = std::get_if<SplineLaw>(&dof.law.curve))
+            out.spline_second_derivatives = natural_spline_second_derivatives(spline->angles_rad, spline->torques_Nm);
         if (const auto* exponential = std::get_if<ExponentialSumLaw>(&dof.law.curve)) {
             for (std::size_t n = 1; n < exponential->inputs.size(); ++n) {
                 const int index = find_dof(body, layout, exponential->inputs[n]);
@@ -48,15 +51,15 @@ LawSample JointLaws::elastic(int i, const std::vector<double>& q) const {
     const double qi = q[i];
     if (!switches_.passive_laws && !switches_.joint_limits) return {};
     auto curve_only = [&] {
-        LawSample s = evaluate_curve(d.law->curve, qi, inputs);
+        LawSample s = evaluate_curve(d.law->curve, qi, inputs, d.spline_second_derivatives);
         s.torque_Nm -= d.law->offset_Nm;
         return s;
     };
-    if (switches_.passive_laws && switches_.joint_limits) return evaluate_law(*d.law, d.range, qi, inputs);
+    if (switches_.passive_laws && switches_.joint_limits) return evaluate_law(*d.law, d.range, qi, inputs, d.spline_second_derivatives);
     if (switches_.passive_laws) return curve_only();
     // Stop only: what the stop adds to the law beyond the range.
     if (!beyond_range(i, qi)) return {};
-    const LawSample full = evaluate_law(*d.law, d.range, qi, inputs);
+    const LawSample full = evaluate_law(*d.law, d.range, qi, inputs, d.spline_second_derivatives);
     const LawSample curve = curve_only();
     return {full.torque_Nm - curve.torque_Nm, std::max(0.0, full.stiffness_Nm_per_rad - curve.stiffness_Nm_per_rad)};
 }
@@ -67,7 +70,7 @@ LawSample JointLaws::curve(int i, const std::vector<double>& q) const {
     double inputs_buffer[8];
     const std::size_t n = std::min<std::size_t>(d.inputs.size(), 8);
     for (std::size_t k = 0; k < n; ++k) inputs_buffer[k] = q[d.inputs[k]];
-    LawSample s = evaluate_curve(d.law->curve, q[i], std::span<const double>(inputs_buffer, n));
+    LawSample s = evaluate_curve(d.law->curve, q[i], std::span<const double>(inputs_buffer, n), d.spline_second_derivatives);
     s.torque_Nm -= d.law->offset_Nm;
     return s;
 }
@@ -110,7 +113,8 @@ double JointLaws::energy_increment(int i, const std::vector<double>& q0, const s
             const int input = d.inputs[k];
             inputs_buffer[k] = input == i ? s : q0[input] + f * (q1[input] - q0[input]);
         }
-        return evaluate_curve(d.law->curve, s, std::span<const double>(inputs_buffer, n_inputs)).torque_Nm -
+        return evaluate_curve(d.law->curve, s, std::span<const double>(inputs_buffer, n_inputs),
+                              d.spline_second_derivatives).torque_Nm -
                d.law->offset_Nm;
     };
     double work = 0.0;

@@ -16,6 +16,9 @@ struct DofLaw {
     DofRange range;
     double damping_Nm_s_per_rad = 0.0;
     std::vector<int> inputs;  // global DOF indices; inputs[0] is the DOF itself
+    // A spline law's second derivatives at its knots, solved once here
+    // instead of at every evaluation (bit-identical); empty otherwise.
+    std::vector<double> spline_second_derivatives;
 };
 
 // Which parts of the laws act (SimulationSettings switches).

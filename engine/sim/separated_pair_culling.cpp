@@ -1,0 +1,183 @@
+#include "sim/separated_pair_culling.hpp"
+
+#include <cmath>
+#include <new>
+
+#include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+
+#include "sim/ellipsoid_shape.hpp"
+
+namespace fallrecon {
+namespace {
+
+// A shape as the separating-axis test sees it: what does not move with the
+// collider (kind, core, margin, the shape's own pose in the collider frame)
+// is taken once per pair; placed() adds the collider's world transform.
+struct AxisShapeModel {
+    enum class Kind { none, ellipsoid, box } kind = Kind::none;
+    const btCollisionShape* shape = nullptr;
+    btTransform in_collider = btTransform::getIdentity();
+    btVector3 core{0, 0, 0};  // ellipsoid core semi-axes or box core half extents
+    btScalar margin = 0;
+};
+
+AxisShapeModel axis_shape_model(const btCollisionShape& shape) {
+    AxisShapeModel s;
+    s.shape = &shape;
+    if (shape.getShapeType() == CUSTOM_CONVEX_SHAPE_TYPE) {
+        const auto* e = dynamic_cast<const EllipsoidShape*>(&shape);
+        if (!e) return s;
+        s.kind = AxisShapeModel::Kind::ellipsoid;
+        s.in_collider = e->pose();
+        s.core = e->core_semi_axes();
+        s.margin = e->getMargin();
+    } else if (shape.getShapeType() == BOX_SHAPE_PROXYTYPE) {
+        const auto& box = static_cast<const btBoxShape&>(shape);
+        s.kind = AxisShapeModel::Kind::box;
+        s.core = box.getHalfExtentsWithoutMargin();
+        s.margin = box.getMargin();
+    }
+    return s;
+}
+
+// The shape in the world: its centre, rotation and support extent.
+struct AxisShape {
+    const AxisShapeModel* model;
+    btVector3 center;
+    btMatrix3x3 rotation;
+
+    AxisShape(const AxisShapeModel& m, const btTransform& t)
+        : model(&m),
+          center(m.kind == AxisShapeModel::Kind::box ? t.getOrigin() : t * m.in_collider.getOrigin()),
+          rotation(m.kind == AxisShapeModel::Kind::box ? t.getBasis() : t.getBasis() * m.in_collider.getBasis()) {}
+
+    // max over the shape of u . (x - center), for a unit world direction u.
+    btScalar extent(const btVector3& u) const {
+        const btVector3 local = u * rotation;  // R^T u
+        if (model->kind == AxisShapeModel::Kind::ellipsoid) return (local * model->core).length() + model->margin;
+        return local.absolute().dot(model->core) + model->margin;
+    }
+};
+
+// The gap along one unit axis, its sign chosen to point from a to b.
+btScalar gap_along(const AxisShape& a, const AxisShape& b, const btVector3& d, btVector3 u) {
+    btScalar along = u.dot(d);
+    if (along < 0) {
+        u = -u;
+        along = -along;
+    }
+    return along - a.extent(u) - b.extent(u);
+}
+
+double model_gap(const AxisShapeModel& ma, const btTransform& ta, const AxisShapeModel& mb, const btTransform& tb,
+                 double enough) {
+    constexpr double nothing = -std::numeric_limits<double>::infinity();
+    if (ma.kind == AxisShapeModel::Kind::none || mb.kind == AxisShapeModel::Kind::none) return nothing;
+    const AxisShape sa(ma, ta);
+    const AxisShape sb(mb, tb);
+    const btVector3 d = sb.center - sa.center;
+    const btScalar length = d.length();
+    if (!(length > SIMD_EPSILON)) return nothing;
+    // The centre line first: it separates most pairs of a falling body.
+    double best = gap_along(sa, sb, d, d / length);
+    if (best > enough) return best;
+    // Then the face normals of a box (a slab under or beside a segment) and
+    // the principal axes of an ellipsoid (two limbs side by side).
+    for (const AxisShape* s : {&sa, &sb}) {
+        for (int i = 0; i < 3; ++i) {
+            best = std::max(best, static_cast<double>(gap_along(sa, sb, d, s->rotation.getColumn(i))));
+            if (best > enough) return best;
+        }
+    }
+    return best;
+}
+
+class SeparationCulledAlgorithm final : public btCollisionAlgorithm {
+public:
+    SeparationCulledAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+                              const btCollisionObjectWrapper* body1, btConvexPenetrationDepthSolver* solver,
+                              int perturbation_iterations, int perturbation_threshold, SeparationCullingStats* stats)
+        : btCollisionAlgorithm(info),
+          inner_(info.m_manifold, info, body0, body1, solver, perturbation_iterations, perturbation_threshold),
+          shape0_(axis_shape_model(*body0->getCollisionShape())),
+          shape1_(axis_shape_model(*body1->getCollisionShape())),
+          may_cull_(info.m_manifold == nullptr),
+          stats_(stats) {}
+
+    void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                          const btDispatcherInfo& dispatch, btManifoldResult* result) override {
+        // The first call always goes to Bullet, which creates the manifold
+        // then (its place in the dispatcher's list orders the solver rows).
+        // (A manifold shared from outside is refreshed by its owner, not by
+        // Bullet's algorithm: such a pair always goes to Bullet.)
+        btPersistentManifold* manifold = const_cast<btPersistentManifold*>(inner_.getManifold());
+        if (manifold && may_cull_) {
+            const double keep = manifold->getContactBreakingThreshold() + result->m_closestPointDistanceThreshold;
+            // Margin for rounding: GJK's distance is an upper estimate of
+            // the true one, the bound a lower one; 0.1 um is far above both
+            // rounding errors and far below any contact length.
+            const double enough = keep + 1e-7;
+            if (body0->getCollisionShape() == shape0_.shape && body1->getCollisionShape() == shape1_.shape &&
+                model_gap(shape0_, body0->getWorldTransform(), shape1_, body1->getWorldTransform(), enough) > enough) {
+                // What btConvexConvexAlgorithm does after a GJK that adds
+                // nothing: drop the manifold's points that no longer hold.
+                result->setPersistentManifold(manifold);
+                result->refreshContactPoints();
+                if (stats_) ++stats_->culled;
+                return;
+            }
+        }
+        inner_.processCollision(body0, body1, dispatch, result);
+        if (stats_) ++stats_->delegated;
+    }
+
+    btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1, const btDispatcherInfo& dispatch,
+                                   btManifoldResult* result) override {
+        return inner_.calculateTimeOfImpact(body0, body1, dispatch, result);
+    }
+
+    void getAllContactManifolds(btManifoldArray& manifolds) override { inner_.getAllContactManifolds(manifolds); }
+
+private:
+    btConvexConvexAlgorithm inner_;
+    AxisShapeModel shape0_, shape1_;
+    bool may_cull_;
+    SeparationCullingStats* stats_;
+};
+
+}  // namespace
+
+double separating_axis_gap(const btCollisionShape& a, const btTransform& ta, const btCollisionShape& b,
+                           const btTransform& tb, double enough) {
+    return model_gap(axis_shape_model(a), ta, axis_shape_model(b), tb, enough);
+}
+
+SeparationCullingCreateFunc::SeparationCullingCreateFunc(btCollisionConfiguration& configuration,
+                                                         SeparationCullingStats* stats)
+    : stats_(stats) {
+    // The configuration's own convex-convex create function (Bullet's
+    // default configuration returns one for every pair of convex shapes).
+    auto* bullet = static_cast<btConvexConvexAlgorithm::CreateFunc*>(
+        configuration.getCollisionAlgorithmCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, CUSTOM_CONVEX_SHAPE_TYPE));
+    penetration_solver_ = bullet->m_pdSolver;
+    perturbation_iterations_ = bullet->m_numPerturbationIterations;
+    perturbation_threshold_ = bullet->m_minimumPointsPerturbationThreshold;
+}
+
+btCollisionAlgorithm* SeparationCullingCreateFunc::CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
+                                                                            const btCollisionObjectWrapper* body0,
+                                                                            const btCollisionObjectWrapper* body1) {
+    void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(algorithm_size());
+    return new (memory) SeparationCulledAlgorithm(info, body0, body1, penetration_solver_, perturbation_iterations_,
+                                                  perturbation_threshold_, stats_);
+}
+
+void SeparationCullingCreateFunc::install(btCollisionDispatcher& dispatcher) {
+    dispatcher.registerCollisionCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, CUSTOM_CONVEX_SHAPE_TYPE, this);
+    dispatcher.registerCollisionCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, BOX_SHAPE_PROXYTYPE, this);
+    dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CUSTOM_CONVEX_SHAPE_TYPE, this);
+}
+
+int SeparationCullingCreateFunc::algorithm_size() { return static_cast<int>(sizeof(SeparationCulledAlgorithm)); }
+
+}  // namespace fallrecon
