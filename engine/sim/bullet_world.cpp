@@ -82,9 +82,51 @@ private:
 // product, damping sum) without touching Bullet's global callbacks.
 class FallDynamicsWorld final : public btMultiBodyDynamicsWorld {
 public:
-    FallDynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, btMultiBodyConstraintSolver* solver,
+    FallDynamicsWorld(btDispatcher* dispatcher, btBroadphaseInterface* broadphase, FallConstraintSolver* solver,
                       btCollisionConfiguration* configuration, const BulletWorld* owner)
-        : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, configuration), owner_(owner) {}
+        : btMultiBodyDynamicsWorld(dispatcher, broadphase, solver, configuration), owner_(owner), solver_(solver) {}
+
+    std::function<bool(double)> velocity_step;
+    int velocity_steps_by_bullet = 0;
+
+    // Bullet's external-force pass runs forward kinematics, sorts the
+    // constraints into islands, prepares the solver and then takes every
+    // awake multibody's unconstrained velocity step with its articulated-body
+    // algorithm. With a velocity step set, the body is reported asleep to
+    // that pass alone (its only use of the state: it skips the step), so
+    // that everything else runs as before, and the step is taken here.
+    void solveExternalForces(btContactSolverInfo& info) override {
+        btMultiBody* body = getNumMultibodies() == 1 ? getMultiBody(0) : nullptr;
+        btCollisionObject* flag = body ? sleep_flag(*body) : nullptr;
+        if (!velocity_step || !flag) {
+            btMultiBodyDynamicsWorld::solveExternalForces(info);
+            return;
+        }
+        const int state = flag->getActivationState();
+        flag->forceActivationState(ISLAND_SLEEPING);
+        btMultiBodyDynamicsWorld::solveExternalForces(info);
+        flag->forceActivationState(state);
+        if (velocity_step(info.m_timeStep)) {
+            solver_->mark_articulated_stale();
+            return;
+        }
+        // Bullet's own step, as its pass takes it.
+        ++velocity_steps_by_bullet;
+        body->computeAccelerationsArticulatedBodyAlgorithmMultiDof(info.m_timeStep, scratch_r_, scratch_v_, scratch_m_,
+                                                                   false, info.m_jointFeedbackInWorldSpace,
+                                                                   info.m_jointFeedbackInJointFrame);
+    }
+
+    // Bullet predicts every multibody's pose at the step's end into its
+    // colliders' interpolation transforms; in Bullet those serve only
+    // continuous collision detection (off: the dispatcher is discrete) and
+    // debug drawing, so the multibody part is skipped (3 % of a trial's
+    // instructions; results bit-identical). Rigid bodies, if any, keep it.
+    void predictUnconstraintMotion(btScalar h) override {
+        if (owner_->skips_multibody_prediction() && getDispatchInfo().m_dispatchFunc == btDispatcherInfo::DISPATCH_DISCRETE)
+            btDiscreteDynamicsWorld::predictUnconstraintMotion(h);
+        else btMultiBodyDynamicsWorld::predictUnconstraintMotion(h);
+    }
 
     void solveConstraints(btContactSolverInfo& info) override {
         btDispatcher* dispatcher = getDispatcher();
@@ -130,7 +172,19 @@ public:
     }
 
 private:
+    // The collider whose sleeping state Bullet's pass reads first.
+    static btCollisionObject* sleep_flag(btMultiBody& body) {
+        if (body.getBaseCollider()) return body.getBaseCollider();
+        for (int i = 0; i < body.getNumLinks(); ++i)
+            if (body.getLink(i).m_collider) return body.getLink(i).m_collider;
+        return nullptr;
+    }
+
     const BulletWorld* owner_;
+    FallConstraintSolver* solver_;
+    btAlignedObjectArray<btScalar> scratch_r_;
+    btAlignedObjectArray<btVector3> scratch_v_;
+    btAlignedObjectArray<btMatrix3x3> scratch_m_;
 };
 
 // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms
@@ -399,6 +453,12 @@ int BulletWorld::joint_rows_unsolved() const { return impl_->solver.unsolved_ste
 
 void BulletWorld::step(double h) { impl_->world->stepSimulation(h, 0, h); }
 
+void BulletWorld::set_velocity_step(std::function<bool(double)> step) { impl_->world->velocity_step = std::move(step); }
+
+void BulletWorld::refresh_articulated_caches() { impl_->solver.refresh_articulated(); }
+
+int BulletWorld::velocity_steps_by_bullet() const { return impl_->world->velocity_steps_by_bullet; }
+
 void BulletWorld::set_segment_motion(const std::vector<SegmentMotion>& motion) { segment_motion_ = motion; }
 
 Vec3 BulletWorld::velocity_at(ColliderTag t, const btVector3& p) const {
@@ -412,6 +472,8 @@ double BulletWorld::penetration_rate(const btManifoldPoint& point, ColliderTag a
     const btVector3& n = point.m_normalWorldOnB;  // from B toward A
     return -relative.dot(Vec3(n.x(), n.y(), n.z()));
 }
+
+bool BulletWorld::skips_multibody_prediction() const { return impl_->constants.skip_multibody_prediction; }
 
 double BulletWorld::reachable_gap(const btPersistentManifold& manifold, ColliderTag a, ColliderTag b, double h) const {
     const double factor = impl_->constants.speculative_reach_factor;
@@ -512,6 +574,9 @@ void BulletWorld::record_settings(std::map<std::string, double>& numbers,
     numbers["multibody.contact_rows_rewritten_steps"] = w.solver.rewritten_steps();
     numbers["collision.ellipsoid_margin_m"] = w.constants.collision_margin_m;
     numbers["collision.box_margin_m"] = w.constants.box_margin_m;
+    numbers["multibody.velocity_step_by_engine"] = w.world->velocity_step ? 1 : 0;
+    numbers["multibody.velocity_steps_by_bullet"] = w.world->velocity_steps_by_bullet;
+    numbers["bullet.multibody_pose_prediction"] = w.constants.skip_multibody_prediction ? 0 : 1;
     numbers["collision.separating_axis_culling"] = w.constants.cull_separated_pairs ? 1 : 0;
     // Pair tests (ellipsoid-ellipsoid, ellipsoid-box) a separating axis
     // answered, and those Bullet's GJK ran, over the trial.

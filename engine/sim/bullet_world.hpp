@@ -3,6 +3,7 @@
 // MultibodyLayout) and the static scene. Owns every Bullet object it makes;
 // nothing global is touched, so worlds in different threads are independent.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -74,6 +75,14 @@ struct EngineConstants {
     // a separating axis proves farther apart than any contact Bullet keeps
     // (sim/separated_pair_culling.hpp); bit-identical results, less work.
     bool cull_separated_pairs = true;
+    // Bullet's prediction of the multibody's end-of-step pose, which feeds
+    // only continuous collision detection (off) and debug drawing, skipped.
+    bool skip_multibody_prediction = true;
+    // The unconstrained velocity step from the mass matrix the trial builds
+    // every step and a Newton-Euler bias (sim/multibody_bias_forces.hpp)
+    // instead of Bullet's articulated-body algorithm (where the trial's
+    // configuration allows it: simulate.cpp).
+    bool engine_velocity_step = true;
     DummyLinkProperties dummy;
 };
 
@@ -124,6 +133,18 @@ public:
     // One step of exactly h: the caller has added this step's forces.
     void step(double h);
 
+    // The body's unconstrained velocity step u += h M^-1 (Q - C), taken by
+    // the caller (it has M factored) instead of Bullet's articulated-body
+    // algorithm; the step returns false to leave that step to Bullet. While
+    // set, Bullet's articulated-body caches (which only its own row set-up
+    // and calcAccelerationDeltasMultiDof read) are brought up to date by a
+    // zero-length pass whenever something of Bullet's needs them: the
+    // solver's fallback rows, refresh_articulated_caches(). Null: Bullet's.
+    void set_velocity_step(std::function<bool(double)> step);
+    void refresh_articulated_caches();
+    // (Sub)steps whose velocity step Bullet took while one was set.
+    int velocity_steps_by_bullet() const;
+
     const std::vector<std::pair<int, int>>& excluded_segment_pairs() const { return excluded_pairs_; }
     PairMaterial material(ColliderTag a, ColliderTag b) const;
 
@@ -139,6 +160,8 @@ public:
     // before the step; none given: every point is solved (Bullet's default).
     void set_segment_motion(const std::vector<SegmentMotion>& motion);
     double reachable_gap(const btPersistentManifold& manifold, ColliderTag a, ColliderTag b, double h) const;
+    // EngineConstants::skip_multibody_prediction.
+    bool skips_multibody_prediction() const;
     // The penetration rate (> 0 closing) of a contact point at the start of
     // the step, from the segments' motion (0 when none was given).
     double penetration_rate(const btManifoldPoint& point, ColliderTag a, ColliderTag b) const;

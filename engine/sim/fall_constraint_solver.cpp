@@ -12,6 +12,7 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlySetup(btCollisionObject** 
     // M~ at the configuration the rows are built at (the set-up changes no
     // position): convertContacts, called from Bullet's set-up, needs it.
     if (rows_ && body_ && rows_->eliminated()) eliminating_ = factor_effective_mass(info);
+    if (!eliminating_) refresh_articulated();  // Bullet sets up every row
     const btScalar result = btMultiBodyConstraintSolver::solveGroupCacheFriendlySetup(
         bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
     if (!eliminating_) return result;  // nothing to eliminate: Bullet's rows stand as set up
@@ -34,12 +35,22 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlySetup(btCollisionObject** 
 void FallConstraintSolver::convertContacts(btPersistentManifold** manifolds, int numManifolds,
                                            const btContactSolverInfo& info) {
     if (!eliminating_ || !direct_rows_ || !can_build_rows(manifolds, numManifolds, info)) {
+        refresh_articulated();
         btMultiBodyConstraintSolver::convertContacts(manifolds, numManifolds, info);
         return;
     }
     for (int i = 0; i < numManifolds; ++i) build_contact_rows(manifolds[i], info);
     build_non_contact_rows(info);
     built_directly_ = true;
+}
+
+void FallConstraintSolver::refresh_articulated() {
+    if (!articulated_stale_ || !body_) return;
+    // dt = 0: the articulated inertias and transforms at this configuration,
+    // no velocity change.
+    body_->computeAccelerationsArticulatedBodyAlgorithmMultiDof(0.0, scratch_r_, scratch_v_, scratch_m_, false, false,
+                                                                false);
+    articulated_stale_ = false;
 }
 
 bool FallConstraintSolver::factor_effective_mass(const btContactSolverInfo& info) {

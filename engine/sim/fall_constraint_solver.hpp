@@ -54,6 +54,14 @@ public:
         body_ = body;
     }
 
+    // The body's velocity step was not Bullet's (BulletWorld::
+    // set_velocity_step), so Bullet's articulated-body caches are from an
+    // earlier configuration; refresh_articulated() brings them up to date
+    // (a zero-length pass) if so, and every path here that hands the body to
+    // Bullet's row set-up calls it first.
+    void mark_articulated_stale() { articulated_stale_ = true; }
+    void refresh_articulated();
+
     // Contact rows built for M~ directly (true) or built by Bullet and rewritten.
     void set_direct_contact_rows(bool direct) { direct_rows_ = direct; }
     bool direct_contact_rows() const { return direct_rows_; }
@@ -95,6 +103,10 @@ private:
     SpdFactor factor_;
     std::vector<double> shift_, work_;
     bool direct_rows_ = true;
+    bool articulated_stale_ = false;
+    btAlignedObjectArray<btScalar> scratch_r_;
+    btAlignedObjectArray<btVector3> scratch_v_;
+    btAlignedObjectArray<btMatrix3x3> scratch_m_;
     // This setup's state: M~ factored with joint terms to eliminate, and
     // whether the contact rows were built directly.
     bool eliminating_ = false, built_directly_ = false;

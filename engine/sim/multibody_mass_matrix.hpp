@@ -47,6 +47,14 @@ public:
     // is an ancestor of the other: the structure sim/spd_factor.hpp factors.
     std::span<const int> active_parents() const { return active_parent_; }
 
+    // The frames update() read, for algorithms over the same configuration
+    // (sim/multibody_bias_forces.hpp): per link the parent -> link rotation
+    // and the parent's COM to the link's COM in the link frame, per DOF its
+    // motion axis (angular; linear) in its link's frame.
+    const Eigen::Matrix3d& link_rotation(int link) const { return rotation_[link]; }
+    const Eigen::Vector3d& link_offset(int link) const { return offset_[link]; }
+    const Eigen::Matrix<double, 6, 1>& dof_axis(int dof) const { return axes_[dof]; }
+
 private:
     using Mat6 = Eigen::Matrix<double, 6, 6>;
     // Per link: the parent -> link rotation and the parent's COM to the

@@ -17,6 +17,7 @@
 #include "sim/implicit_joint_rows.hpp"
 #include "sim/joint_drives.hpp"
 #include "sim/joint_laws.hpp"
+#include "sim/multibody_bias_forces.hpp"
 #include "sim/multibody_mass_matrix.hpp"
 #include "sim/simulate_options.hpp"
 #include "sim/spd_factor.hpp"
@@ -116,6 +117,8 @@ private:
     void find_stiff_contacts();
     double stiff_contact_rate(double h) const;
     void do_step(double h);
+    bool engine_velocity_step_allowed();
+    bool velocity_step(double h);
     void apply_instant_push(std::size_t i);
     bool instant_push(std::size_t i) const {
         return pushes_[i].kind == PushKind::velocity_change || pushes_[i].duration_s <= 0.0;
@@ -160,6 +163,9 @@ private:
     Eigen::MatrixXd joint_inverse_inertia_;  // (M^-1) joint block, base free
     MultibodyMassMatrix mass_;
     SpdFactor mass_factor_;
+    MultibodyBiasForces bias_;
+    Eigen::VectorXd bias_rhs_;
+    std::vector<double> acceleration_;
     bool dense_ = false;          // this (sub)step's M is built (else Bullet's refreshed solves)
     bool mass_factored_ = false;  // ... and factored
     std::vector<char> inverse_known_;  // (M^-1)_dd and its column computed this (sub)step
@@ -277,6 +283,7 @@ void Trial::set_initial_state() {
 }
 
 void Trial::refresh_inverse_inertia() {
+    world_.refresh_articulated_caches();
     const int n = 6 + mb_.getNumDofs();
     std::vector<btScalar> force(n, 0.0), out(n, 0.0);
     for (int d = 0; d < n_dofs_; ++d) {
@@ -318,6 +325,32 @@ double Trial::inverse_inertia(int d) {
     inverse_inertia_[d] = std::max(0.0, joint_inverse_inertia_(d, d));
     inverse_known_[d] = 1;
     return inverse_inertia_[d];
+}
+
+// The unconstrained velocity step from this (sub)step's M (built and, for
+// the formula, mostly factored already) where nothing of Bullet's needs its
+// articulated-body pass every step: the joint rows eliminated with the
+// contact rows built directly, no joint-limit backstop rows, no RK4.
+bool Trial::engine_velocity_step_allowed() {
+    const EngineConstants& c = options_.constants;
+    return c.engine_velocity_step && options_.dense_inverse_mass && world_.joint_rows() && c.eliminate_joint_rows &&
+           c.direct_contact_rows && !(settings_.joint_limits && c.joint_limit_backstop) && !c.use_rk4;
+}
+
+// u += h M^-1 (Q - C) at the state Bullet's step starts from (positions as
+// in do_step, which built M; forces as accumulated). False: M could not be
+// factored, Bullet takes the step.
+bool Trial::velocity_step(double h) {
+    if (!dense_) return false;
+    if (!mass_factored_) mass_factored_ = mass_factor_.compute(mass_.active(), mass_.active_parents());
+    if (!mass_factored_) return false;
+    bias_.compute(mb_, mass_, world_.world().getGravity(), bias_rhs_);
+    const int first = mass_.first_active();
+    acceleration_.assign(bias_rhs_.size(), 0.0);
+    for (int k = first; k < bias_rhs_.size(); ++k) acceleration_[k] = bias_rhs_[k];
+    mass_factor_.solve(acceleration_.data() + first);
+    mb_.applyDeltaVeeMultiDof(acceleration_.data(), h);
+    return true;
 }
 
 void Trial::update_elastic() {
@@ -478,6 +511,7 @@ bool Trial::state_is_finite() const {
 }
 
 double Trial::effective_inverse_mass(int segment, const Vec3& direction) {
+    world_.refresh_articulated_caches();  // Bullet's solve below reads them
     const int n = 6 + mb_.getNumDofs();
     std::vector<btScalar> jac(n, 0.0), dv(n, 0.0);
     const btVector3 point = state_.link_position(state_.segment_index(segment));
@@ -492,6 +526,7 @@ double Trial::effective_inverse_mass(int segment, const Vec3& direction) {
 // An instantaneous impulse at the segment's COM: exact velocity change of
 // the whole articulated body, dq = M^-1 J^T impulse.
 void Trial::apply_point_impulse(int segment, const Vec3& direction, double impulse) {
+    world_.refresh_articulated_caches();
     const int n = 6 + mb_.getNumDofs();
     std::vector<btScalar> jac(n, 0.0), dv(n, 0.0);
     const btVector3 point = state_.link_position(state_.segment_index(segment));
@@ -768,6 +803,7 @@ void Trial::sample(double t) {
 SimulationResult Trial::run() {
     SimulationResult result;
     set_initial_state();
+    if (engine_velocity_step_allowed()) world_.set_velocity_step([this](double h) { return velocity_step(h); });
     update_elastic();
     spring_ = spring_energy_at_start();
     initial_energy_ = mechanical_energy();
