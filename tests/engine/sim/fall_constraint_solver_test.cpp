@@ -97,17 +97,7 @@ TEST(FallConstraintSolver, BuildsItsOwnMassMatrixWhenTheTrialHasNone) {
 
 // A crouched fall whose arms land on the legs (self contacts from 0.55 s).
 SimulationResult crouched_fall(bool direct_rows) {
-    InitialConditions initial;
-    const double deg = M_PI / 180.0;
-    for (const char* side : {"right", "left"}) {
-        initial.posture_rad[std::string(side) + "_hip"] = {30 * deg, 20 * deg};
-        initial.posture_rad[std::string(side) + "_shoulder"] = {60 * deg, 0.0};
-        initial.posture_rad[std::string(side) + "_elbow"] = {120 * deg};
-    }
-    initial.push.enabled = true;
-    initial.push.segment = "central_torso";
-    initial.push.direction = Vec3(1.0, 0.0, 0.0);
-    initial.push.speed_m_s = 1.0;
+    const InitialConditions initial = test::crouched_shove();
     SimulationSettings settings;
     settings.max_time_s = 0.8;
     settings.rest.kinetic_energy_J = -1.0;

@@ -138,19 +138,9 @@ TEST(SeparatedPairCulling, WholeFallsAreBitIdenticalWithAndWithoutIt) {
     const double culled = on.settings.at("collision.pair_tests_culled");
     const double run = on.settings.at("collision.pair_tests_run");
     std::printf("MEASURED stairwell: %.0f pair tests culled, %.0f run by GJK\n", culled, run);
-    EXPECT_GT(culled, run);  // measured 19172 against 2460
+    EXPECT_GT(culled, run);  // measured 19210 against 2453
 
-    InitialConditions crouched;
-    const double deg = M_PI / 180.0;
-    for (const char* side : {"right", "left"}) {
-        crouched.posture_rad[std::string(side) + "_hip"] = {30 * deg, 20 * deg};
-        crouched.posture_rad[std::string(side) + "_shoulder"] = {60 * deg, 0.0};
-        crouched.posture_rad[std::string(side) + "_elbow"] = {120 * deg};
-    }
-    crouched.push.enabled = true;
-    crouched.push.segment = "central_torso";
-    crouched.push.direction = Vec3(1.0, 0.0, 0.0);
-    crouched.push.speed_m_s = 1.0;
+    const InitialConditions crouched = test::crouched_shove();
     SimulationSettings settings;
     settings.max_time_s = 0.8;
     settings.rest.kinetic_energy_J = -1.0;

@@ -113,6 +113,20 @@ BodyModel inverted_head_body() {
     return b;
 }
 
+InitialConditions crouched_shove() {
+    InitialConditions initial;
+    for (const char* side : {"right", "left"}) {
+        initial.posture_rad[std::string(side) + "_hip"] = {30 * kDeg, 20 * kDeg};
+        initial.posture_rad[std::string(side) + "_shoulder"] = {60 * kDeg, 0.0};
+        initial.posture_rad[std::string(side) + "_elbow"] = {120 * kDeg};
+    }
+    initial.push.enabled = true;
+    initial.push.segment = "central_torso";
+    initial.push.direction = Vec3(1.0, 0.0, 0.0);
+    initial.push.speed_m_s = 1.0;
+    return initial;
+}
+
 Scene floor_scene(double stiffness, double damping) {
     Scene s;
     Surface floor;

@@ -24,6 +24,11 @@ BodyModel chain();                     // torso + spherical "neck" -> head, univ
 BodyModel inverted_head_body();        // head below a torso: drops head first
 
 Scene floor_scene(double stiffness = 2.0e5, double damping = 2.0e3);
+
+// The android crouched (hips flexed and abducted, shoulders forward, elbows
+// bent) and shoved forward at the torso: its arms land on its legs, so the
+// fall has segment-segment contacts from about 0.55 s (on floor_scene()).
+InitialConditions crouched_shove();
 Scene empty_scene(bool gravity = true);
 
 // The largest distance between the two runs' final segment COMs (m).
