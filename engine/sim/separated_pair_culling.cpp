@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <new>
+#include <stdexcept>
 
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 
@@ -157,8 +158,9 @@ SeparationCullingCreateFunc::SeparationCullingCreateFunc(btCollisionConfiguratio
     : stats_(stats) {
     // The configuration's own convex-convex create function (Bullet's
     // default configuration returns one for every pair of convex shapes).
-    auto* bullet = static_cast<btConvexConvexAlgorithm::CreateFunc*>(
+    auto* bullet = dynamic_cast<btConvexConvexAlgorithm::CreateFunc*>(
         configuration.getCollisionAlgorithmCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, CUSTOM_CONVEX_SHAPE_TYPE));
+    if (!bullet) throw std::logic_error("separation culling: the configuration has no convex-convex algorithm to wrap");
     penetration_solver_ = bullet->m_pdSolver;
     perturbation_iterations_ = bullet->m_numPerturbationIterations;
     perturbation_threshold_ = bullet->m_minimumPointsPerturbationThreshold;
