@@ -47,8 +47,12 @@ bool SpdFactor::compute(const Eigen::Ref<const Eigen::MatrixXd>& a, std::span<co
             const int i = ancestors_[begin_[k] + p];
             const double lki = lk[p];
             diagonal_[i] -= lki * lki;
-            double* li = &below_[begin_[i]];
-            for (int q = p + 1; q < length; ++q) li[q - p - 1] -= lki * lk[q];
+            // Rows i and k do not overlap (i is an ancestor of k): said to
+            // the compiler, which then vectorises the update (bit-identical).
+            double* __restrict li = &below_[begin_[i]];
+            const double* __restrict tail = lk + p + 1;
+            const int count = length - p - 1;
+            for (int q = 0; q < count; ++q) li[q] -= lki * tail[q];
         }
     }
     return true;
