@@ -457,8 +457,6 @@ void BulletWorld::set_velocity_step(std::function<bool(double)> step) { impl_->w
 
 void BulletWorld::refresh_articulated_caches() { impl_->solver.refresh_articulated(); }
 
-int BulletWorld::velocity_steps_by_bullet() const { return impl_->world->velocity_steps_by_bullet; }
-
 void BulletWorld::set_segment_motion(const std::vector<SegmentMotion>& motion) { segment_motion_ = motion; }
 
 Vec3 BulletWorld::velocity_at(ColliderTag t, const btVector3& p) const {

@@ -142,8 +142,6 @@ public:
     // solver's fallback rows, refresh_articulated_caches(). Null: Bullet's.
     void set_velocity_step(std::function<bool(double)> step);
     void refresh_articulated_caches();
-    // (Sub)steps whose velocity step Bullet took while one was set.
-    int velocity_steps_by_bullet() const;
 
     const std::vector<std::pair<int, int>>& excluded_segment_pairs() const { return excluded_pairs_; }
     PairMaterial material(ColliderTag a, ColliderTag b) const;

@@ -2,21 +2,16 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/spatial_frames.hpp"
+
 namespace fallrecon {
 namespace {
 
-using Mat3 = Eigen::Matrix3d;
-using Vec3 = Eigen::Vector3d;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
-
-Vec3 eigen(const btVector3& v) { return Vec3(v[0], v[1], v[2]); }
-
-Mat3 eigen(const btMatrix3x3& m) {
-    Mat3 out;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) out(r, c) = m[r][c];
-    return out;
-}
+using spatial::force_to_parent;
+using spatial::Mat3;
+using spatial::Vec3;
+using spatial::Vec6;
+using spatial::to_eigen;
 
 // Spatial vectors as MultibodyMassMatrix has them: (angular; linear) at a
 // body's COM, in the body's frame. X moves a motion vector from the parent
@@ -25,14 +20,6 @@ Vec6 motion_to_link(const Vec6& m, const Mat3& R, const Vec3& r) {
     Vec6 out;
     out.head<3>() = R * m.head<3>();
     out.tail<3>() = R * m.tail<3>() - r.cross(out.head<3>());
-    return out;
-}
-
-// X^T for a spatial force (moment; force) at the link's COM.
-Vec6 force_to_parent(const Vec6& f, const Mat3& R, const Vec3& r) {
-    Vec6 out;
-    out.head<3>() = R.transpose() * (f.head<3>() + r.cross(f.tail<3>()));
-    out.tail<3>() = R.transpose() * f.tail<3>();
     return out;
 }
 
@@ -90,18 +77,18 @@ void MultibodyBiasForces::compute(const btMultiBody& body, const MultibodyMassMa
     // A fixed (static or kinematic) base keeps the velocity it is given,
     // with zero spatial acceleration, as in Bullet's pass (the engine's is
     // at rest; its coordinates get no acceleration here).
-    const Mat3 R0 = eigen(btMatrix3x3(body.getWorldToBaseRot()));
+    const Mat3 R0 = to_eigen(btMatrix3x3(body.getWorldToBaseRot()));
     world_to_link_[0] = R0;
-    velocity_[0].head<3>() = R0 * eigen(body.getBaseOmega());
-    velocity_[0].tail<3>() = R0 * eigen(body.getBaseVel());
+    velocity_[0].head<3>() = R0 * to_eigen(body.getBaseOmega());
+    velocity_[0].tail<3>() = R0 * to_eigen(body.getBaseVel());
     acceleration_[0].setZero();
-    acceleration_[0].tail<3>() = -(R0 * eigen(gravity));
+    acceleration_[0].tail<3>() = -(R0 * to_eigen(gravity));
     if (free_base) {
         acceleration_[0].tail<3>() -= velocity_[0].head<3>().cross(velocity_[0].tail<3>());
-        force_[0] = body_force(body.getBaseMass(), eigen(body.getBaseInertia()), velocity_[0], acceleration_[0], body);
+        force_[0] = body_force(body.getBaseMass(), to_eigen(body.getBaseInertia()), velocity_[0], acceleration_[0], body);
         if (applied) {
-            force_[0].head<3>() -= R0 * eigen(body.getBaseTorque());
-            force_[0].tail<3>() -= R0 * eigen(other_than_weight(body.getBaseForce(), body.getBaseMass()));
+            force_[0].head<3>() -= R0 * to_eigen(body.getBaseTorque());
+            force_[0].tail<3>() -= R0 * to_eigen(other_than_weight(body.getBaseForce(), body.getBaseMass()));
         }
     } else {
         force_[0].setZero();
@@ -119,11 +106,11 @@ void MultibodyBiasForces::compute(const btMultiBody& body, const MultibodyMassMa
         for (int a = 0; a < link.m_dofCount; ++a) joint += mass.dof_axis(link.m_dofOffset + a) * qdot[a];
         velocity_[i + 1] = motion_to_link(velocity_[p], R, r) + joint;
         acceleration_[i + 1] = motion_to_link(acceleration_[p], R, r) + cross_motion(velocity_[i + 1], joint);
-        force_[i + 1] = body_force(link.m_mass, eigen(link.m_inertiaLocal), velocity_[i + 1], acceleration_[i + 1], body);
+        force_[i + 1] = body_force(link.m_mass, to_eigen(link.m_inertiaLocal), velocity_[i + 1], acceleration_[i + 1], body);
         if (applied) {
             world_to_link_[i + 1] = R * world_to_link_[p];
-            force_[i + 1].head<3>() -= world_to_link_[i + 1] * eigen(link.m_appliedTorque);
-            force_[i + 1].tail<3>() -= world_to_link_[i + 1] * eigen(other_than_weight(link.m_appliedForce, link.m_mass));
+            force_[i + 1].head<3>() -= world_to_link_[i + 1] * to_eigen(link.m_appliedTorque);
+            force_[i + 1].tail<3>() -= world_to_link_[i + 1] * to_eigen(other_than_weight(link.m_appliedForce, link.m_mass));
         }
     }
 

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/spatial_frames.hpp"
 
 namespace fallrecon {
 namespace {
@@ -10,12 +11,8 @@ using Mat3 = Eigen::Matrix3d;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-Mat3 to_eigen(const btMatrix3x3& m) {
-    Mat3 out;
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) out(r, c) = m[r][c];
-    return out;
-}
+using spatial::force_to_parent;
+using spatial::to_eigen;
 
 Mat3 cross_matrix(const btVector3& v) {
     Mat3 out;
@@ -56,14 +53,6 @@ Mat6 to_parent_frame(const Mat6& inertia, const Mat3& R, const Mat3& r_cross) {
     out.topRightCorner<3, 3>() = R.transpose() * upper_right * R;
     out.bottomLeftCorner<3, 3>() = out.topRightCorner<3, 3>().transpose();
     out.bottomRightCorner<3, 3>() = R.transpose() * C * R;
-    return out;
-}
-
-// f <- Xᵀ f for a spatial force (moment; force) at the link's COM.
-Vec6 force_to_parent(const Vec6& f, const Mat3& R, const Eigen::Vector3d& r) {
-    Vec6 out;
-    out.head<3>() = R.transpose() * (f.head<3>() + r.cross(f.tail<3>()));
-    out.tail<3>() = R.transpose() * f.tail<3>();
     return out;
 }
 
