@@ -26,22 +26,17 @@ BodyState::BodyState(const BodyModel& body, const MultibodyLayout& layout) : bod
         const Vec3& li = layout.links[i].inertia_diag;
         inertia_[i + 1] = btVector3(li.x(), li.y(), li.z());
     }
-    world_to_local_.resize(n);
-    origin_.resize(n);
     omega_.resize(n);
     vel_.resize(n);
     q_.resize(layout.dof_count());
     qdot_.resize(layout.dof_count());
 }
 
-void BodyState::update(const btMultiBody& mb) {
-    world_to_local_[0] = mb.getWorldToBaseRot();
-    origin_[0] = mb.getBasePos();
-    for (int k = 0; k < mb.getNumLinks(); ++k) {
-        const int parent = mb.getParent(k);
-        world_to_local_[k + 1] = mb.getParentToLocalRot(k) * world_to_local_[parent + 1];
-        origin_[k + 1] = origin_[parent + 1] + quatRotate(world_to_local_[k + 1].inverse(), mb.getRVector(k));
-    }
+void BodyState::update(const btMultiBody& mb, const LinkChain* shared) {
+    if (shared && shared->current(mb))
+        chain_ = *shared;
+    else
+        chain_.compute(mb);
     mb.compTreeLinkVelocities(omega_.data(), vel_.data());
     for (int d = 0; d < layout_.dof_count(); ++d) {
         q_[d] = mb.getJointPos(layout_.dof_link[d]);
@@ -52,7 +47,7 @@ void BodyState::update(const btMultiBody& mb) {
 SegmentState BodyState::segment_state(int segment) const {
     const int index = segment_index(segment);
     SegmentState s;
-    s.com_m = eig(origin_[index]);
+    s.com_m = eig(chain_.origin(index));
     const Quat link = eig(link_rotation(index));
     s.orientation = Quat(link.toRotationMatrix() * layout_.segments[segment].principal.transpose());
     s.orientation.normalize();
@@ -76,13 +71,13 @@ double BodyState::kinetic_energy() const {
 
 double BodyState::potential_energy(const Vec3& gravity) const {
     double e = 0.0;
-    for (std::size_t i = 0; i < mass_.size(); ++i) e -= mass_[i] * gravity.dot(eig(origin_[i]));
+    for (std::size_t i = 0; i < mass_.size(); ++i) e -= mass_[i] * gravity.dot(eig(chain_.origin(static_cast<int>(i))));
     return e;
 }
 
 Vec3 BodyState::center_of_mass() const {
     Vec3 sum = Vec3::Zero();
-    for (std::size_t i = 0; i < mass_.size(); ++i) sum += mass_[i] * eig(origin_[i]);
+    for (std::size_t i = 0; i < mass_.size(); ++i) sum += mass_[i] * eig(chain_.origin(static_cast<int>(i)));
     return sum / total_mass();
 }
 

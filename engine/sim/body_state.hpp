@@ -9,6 +9,7 @@
 
 #include "fallrecon/body_model.hpp"
 #include "fallrecon/simulation.hpp"
+#include "sim/link_chain.hpp"
 #include "sim/multibody_layout.hpp"
 
 namespace fallrecon {
@@ -17,12 +18,14 @@ class BodyState {
 public:
     BodyState(const BodyModel& body, const MultibodyLayout& layout);
 
-    // Recomputes link poses and velocities from the multibody's state.
-    void update(const btMultiBody& mb);
+    // Recomputes link poses and velocities from the multibody's state. The
+    // poses are copied from `shared` when it is current (the same bits as
+    // the walk it replaces), else walked.
+    void update(const btMultiBody& mb, const LinkChain* shared = nullptr);
 
     // World frame, at the link COM.
-    btVector3 link_position(int index) const { return origin_[index]; }
-    btQuaternion link_rotation(int index) const { return world_to_local_[index].inverse(); }
+    btVector3 link_position(int index) const { return chain_.origin(index); }
+    btQuaternion link_rotation(int index) const { return chain_.world_to_local(index).inverse(); }
     btVector3 link_velocity(int index) const { return quatRotate(link_rotation(index), vel_[index]); }
     btVector3 link_angular_velocity(int index) const { return quatRotate(link_rotation(index), omega_[index]); }
 
@@ -46,8 +49,7 @@ private:
     const MultibodyLayout& layout_;
     std::vector<double> mass_;
     std::vector<btVector3> inertia_;
-    std::vector<btQuaternion> world_to_local_;
-    std::vector<btVector3> origin_;
+    LinkChain chain_;
     std::vector<btVector3> omega_;
     std::vector<btVector3> vel_;
     std::vector<double> q_;

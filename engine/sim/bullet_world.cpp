@@ -1,6 +1,7 @@
 #include "sim/bullet_world.hpp"
 #include "sim/fall_constraint_solver.hpp"
 #include "sim/implicit_joint_rows.hpp"
+#include "sim/link_chain.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -104,7 +105,19 @@ public:
         }
         const int state = flag->getActivationState();
         flag->forceActivationState(ISLAND_SLEEPING);
-        btMultiBodyDynamicsWorld::solveExternalForces(info);
+        if (shares_chain() && chain_.current(*body)) {
+            // The pass opens with forward kinematics, which would walk the
+            // chain that the last step's end already wrote into the links
+            // (integrateTransforms below). With the body out of the list for
+            // the pass it is skipped; the one thing the pass does to an
+            // asleep body, clearing its constraint forces, is done here.
+            m_multiBodies.resize(0);
+            btMultiBodyDynamicsWorld::solveExternalForces(info);
+            m_multiBodies.push_back(body);
+            body->clearConstraintForces();
+        } else {
+            btMultiBodyDynamicsWorld::solveExternalForces(info);
+        }
         flag->forceActivationState(state);
         if (velocity_step(info.m_timeStep)) {
             solver_->mark_articulated_stale();
@@ -127,6 +140,33 @@ public:
             btDiscreteDynamicsWorld::predictUnconstraintMotion(h);
         else btMultiBodyDynamicsWorld::predictUnconstraintMotion(h);
     }
+
+    // Bullet's position step, with the link chain walked once (LinkChain)
+    // and written into both the colliders and the links' cached transforms.
+    void integrateTransforms(btScalar h) override {
+        btMultiBody* body = getNumMultibodies() == 1 ? getMultiBody(0) : nullptr;
+        if (!shares_chain() || !body || asleep(*body)) {
+            btMultiBodyDynamicsWorld::integrateTransforms(h);
+            return;
+        }
+        btDiscreteDynamicsWorld::integrateTransforms(h);
+        body->addSplitV();
+        if (!body->isPosUpdated()) {
+            body->stepPositionsMultiDof(h);
+        } else {
+            btScalar* delta = const_cast<btScalar*>(body->getVelocityVector());
+            delta += 6 + body->getNumDofs() + body->getNumDofs() * body->getNumDofs();
+            body->stepPositionsMultiDof(1, 0, delta);
+            body->setPosUpdated(false);
+        }
+        chain_.compute(*body);
+        chain_.set_collider_transforms(*body);
+        chain_.set_cached_link_transforms(*body);
+        body->substractSplitV();
+    }
+
+    // The chain at the last step's end (empty before the first step).
+    const LinkChain& chain() const { return chain_; }
 
     void solveConstraints(btContactSolverInfo& info) override {
         btDispatcher* dispatcher = getDispatcher();
@@ -172,6 +212,16 @@ public:
     }
 
 private:
+    bool shares_chain() const { return owner_->shares_link_chain(); }
+    // Bullet's test: any collider of the body asleep.
+    static bool asleep(const btMultiBody& body) {
+        if (body.getBaseCollider() && body.getBaseCollider()->getActivationState() == ISLAND_SLEEPING) return true;
+        for (int i = 0; i < body.getNumLinks(); ++i)
+            if (body.getLink(i).m_collider && body.getLink(i).m_collider->getActivationState() == ISLAND_SLEEPING)
+                return true;
+        return false;
+    }
+
     // The collider whose sleeping state Bullet's pass reads first.
     static btCollisionObject* sleep_flag(btMultiBody& body) {
         if (body.getBaseCollider()) return body.getBaseCollider();
@@ -185,6 +235,7 @@ private:
     btAlignedObjectArray<btScalar> scratch_r_;
     btAlignedObjectArray<btVector3> scratch_v_;
     btAlignedObjectArray<btMatrix3x3> scratch_m_;
+    LinkChain chain_;
 };
 
 // Bullet's default pools hold 4096 manifolds and 4096 collision algorithms
@@ -473,6 +524,11 @@ double BulletWorld::penetration_rate(const btManifoldPoint& point, ColliderTag a
 }
 
 bool BulletWorld::skips_multibody_prediction() const { return impl_->constants.skip_multibody_prediction; }
+bool BulletWorld::shares_link_chain() const { return impl_->constants.share_link_chain; }
+const LinkChain* BulletWorld::link_chain() const {
+    const LinkChain& chain = impl_->world->chain();
+    return shares_link_chain() && !chain.empty() ? &chain : nullptr;
+}
 
 double BulletWorld::reachable_gap(const btPersistentManifold& manifold, ColliderTag a, ColliderTag b, double h) const {
     const double factor = impl_->constants.speculative_reach_factor;
@@ -580,6 +636,7 @@ void BulletWorld::record_settings(std::map<std::string, double>& numbers,
     numbers["multibody.velocity_steps_by_bullet"] = w.world->velocity_steps_by_bullet;
     numbers["bullet.multibody_pose_prediction"] = w.constants.skip_multibody_prediction ? 0 : 1;
     numbers["collision.separating_axis_culling"] = w.constants.cull_separated_pairs ? 1 : 0;
+    numbers["bullet.link_chain_shared"] = w.constants.share_link_chain ? 1 : 0;
     // Pair tests (ellipsoid-ellipsoid, ellipsoid-box) a separating axis
     // answered, and those Bullet's GJK ran, over the trial.
     numbers["collision.pair_tests_culled"] = static_cast<double>(w.culling_stats.culled);

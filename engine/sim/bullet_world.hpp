@@ -21,6 +21,7 @@
 namespace fallrecon {
 
 class ImplicitJointRows;
+class LinkChain;
 
 // Engine constants that are not case settings, recorded with every result.
 struct EngineConstants {
@@ -88,6 +89,10 @@ struct EngineConstants {
     // instead of Bullet's articulated-body algorithm (where the trial's
     // configuration allows it: simulate.cpp).
     bool engine_velocity_step = true;
+    // The links' world poses walked once per step and shared by the
+    // colliders, the links' cached transforms and the trial's state
+    // (sim/link_chain.hpp) instead of walked by each; bit-identical.
+    bool share_link_chain = true;
     DummyLinkProperties dummy;
 };
 
@@ -165,6 +170,11 @@ public:
     double reachable_gap(const btPersistentManifold& manifold, ColliderTag a, ColliderTag b, double h) const;
     // EngineConstants::skip_multibody_prediction.
     bool skips_multibody_prediction() const;
+    // EngineConstants::share_link_chain, and the chain walked at the end of
+    // the last step (null when not shared or before the first step; check
+    // LinkChain::current before reading it).
+    bool shares_link_chain() const;
+    const LinkChain* link_chain() const;
     // The penetration rate (> 0 closing) of a contact point at the start of
     // the step, from the segments' motion (0 when none was given).
     double penetration_rate(const btManifoldPoint& point, ColliderTag a, ColliderTag b) const;

@@ -42,7 +42,9 @@ void EllipsoidShape::batchedUnitVectorGetSupportingVertexWithoutMargin(const btV
 // Exact: the half-extent along world axis i of a rotated ellipsoid is
 // sqrt(sum_j (R_ij a_j)^2); the margin adds a sphere.
 void EllipsoidShape::getAabb(const btTransform& transform, btVector3& aabb_min, btVector3& aabb_max) const {
-    const btMatrix3x3 r = transform.getBasis() * pose_.getBasis();
+    // (A product with the identity gives the same entries, up to the sign
+    // of a zero, which the squares below do not see.)
+    const btMatrix3x3 r = aligned_ ? transform.getBasis() : transform.getBasis() * pose_.getBasis();
     const btVector3 center = transform * pose_.getOrigin();
     btVector3 half;
     for (int i = 0; i < 3; ++i) {

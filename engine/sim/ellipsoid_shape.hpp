@@ -33,6 +33,9 @@ public:
     const btVector3& semi_axes() const { return semi_axes_; }
     const btVector3& core_semi_axes() const { return core_; }
     const btTransform& pose() const { return pose_; }
+    // pose()'s rotation is exactly the identity (most segments: the
+    // ellipsoid lies along its link's principal axes).
+    bool aligned() const { return aligned_; }
 
 private:
     btVector3 semi_axes_;

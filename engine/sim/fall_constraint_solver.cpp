@@ -62,19 +62,20 @@ bool FallConstraintSolver::factor_effective_mass(const btContactSolverInfo& info
     }
     const int first = mass->first_active();
     const int n = 6 + body_->getNumDofs();
-    effective_ = mass->active();
+    // M~ = M + h G on the rows' diagonal, factored from M without a copy of it.
+    diagonal_gain_.assign(mass->active_size(), 0.0);
     shift_.assign(n, 0.0);
     bool any = false;
     for (int d = 0; d < rows_->dof_count(); ++d) {
         const double gain = rows_->gain(d);
         if (!(gain > 0.0)) continue;
         const int slot = 6 + body_->getLink(rows_->dof_link(d)).m_dofOffset;
-        effective_(slot - first, slot - first) += h * gain;
+        diagonal_gain_[slot - first] += h * gain;
         shift_[slot] = h * gain * (rows_->target_velocity(d) - body_->getVelocityVector()[slot]);
         any = true;
     }
     if (!any) return false;
-    if (!factor_.compute(effective_, mass->active_parents())) {
+    if (!factor_.compute(mass->active(), mass->active_parents(), diagonal_gain_)) {
         ++unsolved_steps_;  // the trial ends unstable with the reason
         return false;
     }

@@ -134,7 +134,7 @@ private:
     ImplicitJointRows* rows_ = nullptr;
     btMultiBody* body_ = nullptr;
     MultibodyMassMatrix own_mass_;
-    Eigen::MatrixXd effective_;
+    std::vector<double> diagonal_gain_;  // h G on M's diagonal (M~ = M + diag)
     SpdFactor factor_;
     std::vector<double> shift_, work_;
     bool direct_rows_ = true;

@@ -20,6 +20,7 @@ struct AxisShapeModel {
     btTransform in_collider = btTransform::getIdentity();
     btVector3 core{0, 0, 0};  // ellipsoid core semi-axes or box core half extents
     btScalar margin = 0;
+    bool aligned = false;  // an ellipsoid whose in_collider rotation is the identity
 };
 
 AxisShapeModel axis_shape_model(const btCollisionShape& shape) {
@@ -30,6 +31,7 @@ AxisShapeModel axis_shape_model(const btCollisionShape& shape) {
         if (!e) return s;
         s.kind = AxisShapeModel::Kind::ellipsoid;
         s.in_collider = e->pose();
+        s.aligned = e->aligned();
         s.core = e->core_semi_axes();
         s.margin = e->getMargin();
     } else if (shape.getShapeType() == BOX_SHAPE_PROXYTYPE) {
@@ -50,7 +52,8 @@ struct AxisShape {
     AxisShape(const AxisShapeModel& m, const btTransform& t)
         : model(&m),
           center(m.kind == AxisShapeModel::Kind::box ? t.getOrigin() : t * m.in_collider.getOrigin()),
-          rotation(m.kind == AxisShapeModel::Kind::box ? t.getBasis() : t.getBasis() * m.in_collider.getBasis()) {}
+          rotation(m.kind == AxisShapeModel::Kind::box || m.aligned ? t.getBasis()
+                                                                    : t.getBasis() * m.in_collider.getBasis()) {}
 
     // max over the shape of u . (x - center), for a unit world direction u.
     btScalar extent(const btVector3& u) const {

@@ -721,7 +721,7 @@ void Trial::do_step(double h) {
     world_.step(h);
     t_ += h;
     ++steps_;
-    state_.update(mb_);
+    state_.update(mb_, world_.link_chain());
     update_elastic();
     for (int d = 0; d < n_dofs_; ++d)
         spring_ += laws_.energy_increment(d, q_before_, state_.q(), elastic_before_[d].torque_Nm, elastic_[d].torque_Nm);

@@ -32,6 +32,24 @@ bool SpdFactor::compute(const Eigen::Ref<const Eigen::MatrixXd>& a, std::span<co
         diagonal_[i] = a(i, i);
         for (int p = begin_[i]; p < begin_[i + 1]; ++p) below_[p] = a(i, ancestors_[p]);
     }
+    return factor();
+}
+
+bool SpdFactor::compute(const Eigen::Ref<const Eigen::MatrixXd>& a, std::span<const int> parent,
+                        std::span<const double> shift) {
+    n_ = static_cast<int>(a.rows());
+    if (static_cast<int>(shift.size()) != n_) throw std::logic_error("SpdFactor: the shift does not match the matrix size");
+    set_structure(parent);
+    diagonal_.resize(n_);
+    below_.resize(ancestors_.size());
+    for (int i = 0; i < n_; ++i) {
+        diagonal_[i] = a(i, i) + shift[i];
+        for (int p = begin_[i]; p < begin_[i + 1]; ++p) below_[p] = a(i, ancestors_[p]);
+    }
+    return factor();
+}
+
+bool SpdFactor::factor() {
     // Leaves first: row k's pivot, then its entries, then the update of
     // every ancestor pair (i, j) of k, j an ancestor of i or i itself. The
     // ancestors of i are the rest of k's list after i, so row i's entries

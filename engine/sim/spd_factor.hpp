@@ -26,6 +26,9 @@ public:
     // a as dense (each coordinate the parent of the next). False if a is not
     // positive definite.
     bool compute(const Eigen::Ref<const Eigen::MatrixXd>& a, std::span<const int> parent = {});
+    // Factors a + diag(shift) (shift of length size of a), without a copy
+    // of a: bit for bit the factor of the shifted matrix.
+    bool compute(const Eigen::Ref<const Eigen::MatrixXd>& a, std::span<const int> parent, std::span<const double> shift);
     int size() const { return n_; }
     // x <- A^-1 x, x of length size().
     void solve(double* x) const;
@@ -50,6 +53,7 @@ public:
 
 private:
     void set_structure(std::span<const int> parent);
+    bool factor();  // diagonal_ and below_ hold the matrix's pattern
     int n_ = 0;
     std::vector<int> parent_;
     // Row i's proper ancestors, nearest first: ancestors_[begin_[i] .. begin_[i + 1]).

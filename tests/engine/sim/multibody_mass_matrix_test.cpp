@@ -277,6 +277,35 @@ TEST(SpdFactor, HalfSolvesGiveTheInverseFormAndCompleteToTheSolve) {
     for (int i = 0; i < n; ++i) EXPECT_EQ(yb(i), whole(i)) << i;
 }
 
+// The factor of a + diag(shift) taken from a in place is the factor of the
+// shifted copy, bit for bit (the solver's M~ = M + h G from the shared M).
+TEST(SpdFactor, ADiagonalShiftGivesTheShiftedMatrixsFactor) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const std::vector<int> parent = {-1, 0, 1, 2, 3, 4, 2, 6, 7, 4, 9};
+    const int n = static_cast<int>(parent.size());
+    Eigen::MatrixXd lower = Eigen::MatrixXd::Zero(n, n);
+    for (int i = 0; i < n; ++i) {
+        lower(i, i) = 1.0 + std::abs(u(rng));
+        for (int j = parent[i]; j >= 0; j = parent[j]) lower(i, j) = u(rng);
+    }
+    const Eigen::MatrixXd a = lower.transpose() * lower;
+    std::vector<double> shift(n, 0.0);
+    for (const int i : {1, 4, 8, 10}) shift[i] = 0.3 * (1.0 + u(rng));  // some DOFs only, as the rows
+    Eigen::MatrixXd shifted = a;
+    for (int i = 0; i < n; ++i) shifted(i, i) += shift[i];
+    SpdFactor in_place, copied;
+    ASSERT_TRUE(in_place.compute(a, parent, shift));
+    ASSERT_TRUE(copied.compute(shifted, parent));
+    Eigen::MatrixXd inverse_in_place, inverse_copied;
+    in_place.inverse(inverse_in_place);
+    copied.inverse(inverse_copied);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) EXPECT_EQ(inverse_in_place(i, j), inverse_copied(i, j)) << i << ", " << j;
+    EXPECT_LT((shifted * inverse_in_place - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_THROW(in_place.compute(a, parent, std::vector<double>(n - 1, 0.0)), std::logic_error);
+}
+
 TEST(SpdFactor, RejectsAnIndefiniteMatrix) {
     Eigen::MatrixXd a(2, 2);
     a << 1.0, 2.0, 2.0, 1.0;

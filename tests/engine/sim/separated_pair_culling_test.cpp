@@ -104,23 +104,6 @@ EngineOptions culling(bool on) {
     return options;
 }
 
-void expect_bit_identical(const SimulationResult& a, const SimulationResult& b, const char* name) {
-    ASSERT_EQ(a.status, b.status) << name;
-    EXPECT_EQ(a.end_time_s, b.end_time_s) << name;
-    ASSERT_EQ(a.final_segments.size(), b.final_segments.size());
-    for (std::size_t k = 0; k < a.final_segments.size(); ++k)
-        for (int axis = 0; axis < 3; ++axis)
-            EXPECT_EQ(a.final_segments[k].com_m[axis], b.final_segments[k].com_m[axis]) << name << " segment " << k;
-    ASSERT_EQ(a.contacts.size(), b.contacts.size()) << name;
-    for (std::size_t i = 0; i < a.contacts.size(); ++i) {
-        EXPECT_EQ(a.contacts[i].segment, b.contacts[i].segment) << name;
-        EXPECT_EQ(a.contacts[i].other, b.contacts[i].other) << name;
-        EXPECT_EQ(a.contacts[i].peak_force_N, b.contacts[i].peak_force_N) << name;
-        EXPECT_EQ(a.contacts[i].impulse_N_s, b.contacts[i].impulse_N_s) << name;
-    }
-    EXPECT_EQ(a.head_peak_force_N, b.head_peak_force_N) << name;
-}
-
 // The stairwell fall of the speed benchmark (slab edges, the far slab, the
 // floor below) and a crouched fall whose arms land on its legs (segment
 // pairs that touch and part): the same result to the last bit.
@@ -130,7 +113,7 @@ TEST(SeparatedPairCulling, WholeFallsAreBitIdenticalWithAndWithoutIt) {
     const SimulationResult on = simulate(stairwell_body, stairwell.scene, stairwell.initial, stairwell.settings, culling(true));
     const SimulationResult off =
         simulate(stairwell_body, stairwell.scene, stairwell.initial, stairwell.settings, culling(false));
-    expect_bit_identical(on, off, "stairwell");
+    test::expect_bit_identical(on, off, "stairwell");
     EXPECT_EQ(on.settings.at("collision.separating_axis_culling"), 1.0);
     EXPECT_EQ(off.settings.at("collision.separating_axis_culling"), 0.0);
     EXPECT_EQ(off.settings.at("collision.pair_tests_culled"), 0.0);  // not installed: nothing counted
@@ -147,7 +130,7 @@ TEST(SeparatedPairCulling, WholeFallsAreBitIdenticalWithAndWithoutIt) {
     const BodyModel android = build_android(Subject{});
     const SimulationResult crouched_on = simulate(android, test::floor_scene(), crouched, settings, culling(true));
     const SimulationResult crouched_off = simulate(android, test::floor_scene(), crouched, settings, culling(false));
-    expect_bit_identical(crouched_on, crouched_off, "crouched fall");
+    test::expect_bit_identical(crouched_on, crouched_off, "crouched fall");
     int self_contacts = 0;
     const auto& names = crouched_on.segment_names;
     for (const auto& contact : crouched_on.contacts)

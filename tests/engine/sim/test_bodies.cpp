@@ -158,6 +158,23 @@ double largest_final_com_distance(const SimulationResult& a, const SimulationRes
     return worst;
 }
 
+void expect_bit_identical(const SimulationResult& a, const SimulationResult& b, const char* name) {
+    ASSERT_EQ(a.status, b.status) << name;
+    EXPECT_EQ(a.end_time_s, b.end_time_s) << name;
+    ASSERT_EQ(a.final_segments.size(), b.final_segments.size());
+    for (std::size_t k = 0; k < a.final_segments.size(); ++k)
+        for (int axis = 0; axis < 3; ++axis)
+            EXPECT_EQ(a.final_segments[k].com_m[axis], b.final_segments[k].com_m[axis]) << name << " segment " << k;
+    ASSERT_EQ(a.contacts.size(), b.contacts.size()) << name;
+    for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+        EXPECT_EQ(a.contacts[i].segment, b.contacts[i].segment) << name;
+        EXPECT_EQ(a.contacts[i].other, b.contacts[i].other) << name;
+        EXPECT_EQ(a.contacts[i].peak_force_N, b.contacts[i].peak_force_N) << name;
+        EXPECT_EQ(a.contacts[i].impulse_N_s, b.contacts[i].impulse_N_s) << name;
+    }
+    EXPECT_EQ(a.head_peak_force_N, b.head_peak_force_N) << name;
+}
+
 int expect_same_contacts(const SimulationResult& a, const SimulationResult& b) {
     EXPECT_EQ(a.contacts.size(), b.contacts.size());
     int between_segments = 0;

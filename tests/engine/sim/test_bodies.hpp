@@ -40,6 +40,10 @@ double largest_final_com_distance(const SimulationResult& a, const SimulationRes
 // forces to 1e-6 relative); returns how many are between two segments.
 int expect_same_contacts(const SimulationResult& a, const SimulationResult& b);
 
+// Expects the two runs to end the same to the last bit: status, end time,
+// final COMs, every contact event's pair, peak force and impulse, head force.
+void expect_bit_identical(const SimulationResult& a, const SimulationResult& b, const char* name);
+
 // The stairwell benchmark fall (cases/examples/stairwell_fall.json) with
 // the given overrides (e.g. "simulation.max_time_s=0.35") and options.
 SimulationResult stairwell_example_fall(const std::vector<std::string>& overrides, const EngineOptions& options);
