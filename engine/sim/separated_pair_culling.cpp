@@ -1,10 +1,12 @@
 #include "sim/separated_pair_culling.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 #include <stdexcept>
 
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
+#include <BulletCollision/CollisionDispatch/btConvexPlaneCollisionAlgorithm.h>
 
 #include "sim/ellipsoid_shape.hpp"
 
@@ -149,6 +151,75 @@ private:
     SeparationCullingStats* stats_;
 };
 
+// An ellipsoid against a static plane, culled the same way. Bullet's
+// btConvexPlaneCollisionAlgorithm takes the shape's support point along the
+// plane's inward normal each step and adds a point when it lies within the
+// manifold's breaking threshold; every segment is paired with the floor
+// plane for the whole fall (its box is infinite), standing 3 m above it or
+// not. The plane's normal is itself the separating axis: when the
+// ellipsoid's extent along it proves the gap above the threshold, Bullet
+// would add nothing, so only its closing refresh is done. (Bullet perturbs
+// the shape for more points only for polyhedral shapes, which an ellipsoid
+// is not.)
+class PlaneSeparationCulledAlgorithm final : public btCollisionAlgorithm {
+public:
+    PlaneSeparationCulledAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
+                                   const btCollisionObjectWrapper* body1, bool swapped, int perturbation_iterations,
+                                   int perturbation_threshold, SeparationCullingStats* stats)
+        : btCollisionAlgorithm(info),
+          inner_(info.m_manifold, info, body0, body1, swapped, perturbation_iterations, perturbation_threshold),
+          swapped_(swapped),
+          stats_(stats) {
+        const btCollisionObjectWrapper* convex = swapped ? body1 : body0;
+        shape_ = axis_shape_model(*convex->getCollisionShape());
+        // The manifold, when the algorithm made it (as Bullet's own refresh
+        // requires); one shared from outside is never culled.
+        if (!info.m_manifold) {
+            btManifoldArray manifolds;
+            inner_.getAllContactManifolds(manifolds);
+            manifold_ = manifolds.size() == 1 ? manifolds[0] : nullptr;
+        }
+    }
+
+    void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                          const btDispatcherInfo& dispatch, btManifoldResult* result) override {
+        const btCollisionObjectWrapper* convex = swapped_ ? body1 : body0;
+        const btCollisionObjectWrapper* plane = swapped_ ? body0 : body1;
+        if (manifold_ && shape_.kind == AxisShapeModel::Kind::ellipsoid && convex->getCollisionShape() == shape_.shape &&
+            plane->getCollisionShape()->getShapeType() == STATIC_PLANE_PROXYTYPE &&
+            plane->getWorldTransform() == btTransform::getIdentity()) {
+            const auto* surface = static_cast<const btStaticPlaneShape*>(plane->getCollisionShape());
+            const btVector3& n = surface->getPlaneNormal();
+            const AxisShape ellipsoid(shape_, convex->getWorldTransform());
+            const double gap = n.dot(ellipsoid.center) - surface->getPlaneConstant() - ellipsoid.extent(-n);
+            // The same rounding margin as for the other pairs.
+            const double enough = manifold_->getContactBreakingThreshold() + result->m_closestPointDistanceThreshold + 1e-7;
+            if (gap > enough) {
+                result->setPersistentManifold(manifold_);
+                if (manifold_->getNumContacts()) result->refreshContactPoints();
+                if (stats_) ++stats_->culled;
+                return;
+            }
+        }
+        inner_.processCollision(body0, body1, dispatch, result);
+        if (stats_) ++stats_->delegated;
+    }
+
+    btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1, const btDispatcherInfo& dispatch,
+                                   btManifoldResult* result) override {
+        return inner_.calculateTimeOfImpact(body0, body1, dispatch, result);
+    }
+
+    void getAllContactManifolds(btManifoldArray& manifolds) override { inner_.getAllContactManifolds(manifolds); }
+
+private:
+    btConvexPlaneCollisionAlgorithm inner_;
+    bool swapped_;
+    AxisShapeModel shape_;
+    btPersistentManifold* manifold_ = nullptr;
+    SeparationCullingStats* stats_;
+};
+
 }  // namespace
 
 double separating_axis_gap(const btCollisionShape& a, const btTransform& ta, const btCollisionShape& b,
@@ -167,12 +238,24 @@ SeparationCullingCreateFunc::SeparationCullingCreateFunc(btCollisionConfiguratio
     penetration_solver_ = bullet->m_pdSolver;
     perturbation_iterations_ = bullet->m_numPerturbationIterations;
     perturbation_threshold_ = bullet->m_minimumPointsPerturbationThreshold;
+    // And its convex-plane one (the same object for both orders: Bullet's
+    // default configuration tells them apart by m_swapped).
+    auto* plane = dynamic_cast<btConvexPlaneCollisionAlgorithm::CreateFunc*>(
+        configuration.getCollisionAlgorithmCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, STATIC_PLANE_PROXYTYPE));
+    if (!plane) throw std::logic_error("separation culling: the configuration has no convex-plane algorithm to wrap");
+    plane_perturbation_iterations_ = plane->m_numPerturbationIterations;
+    plane_perturbation_threshold_ = plane->m_minimumPointsPerturbationThreshold;
 }
 
 btCollisionAlgorithm* SeparationCullingCreateFunc::CreateCollisionAlgorithm(btCollisionAlgorithmConstructionInfo& info,
                                                                             const btCollisionObjectWrapper* body0,
                                                                             const btCollisionObjectWrapper* body1) {
     void* memory = info.m_dispatcher1->allocateCollisionAlgorithm(algorithm_size());
+    const int type0 = body0->getCollisionShape()->getShapeType(), type1 = body1->getCollisionShape()->getShapeType();
+    if (type0 == STATIC_PLANE_PROXYTYPE || type1 == STATIC_PLANE_PROXYTYPE)
+        return new (memory) PlaneSeparationCulledAlgorithm(info, body0, body1, type0 == STATIC_PLANE_PROXYTYPE,
+                                                           plane_perturbation_iterations_,
+                                                           plane_perturbation_threshold_, stats_);
     return new (memory) SeparationCulledAlgorithm(info, body0, body1, penetration_solver_, perturbation_iterations_,
                                                   perturbation_threshold_, stats_);
 }
@@ -181,8 +264,12 @@ void SeparationCullingCreateFunc::install(btCollisionDispatcher& dispatcher) {
     dispatcher.registerCollisionCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, CUSTOM_CONVEX_SHAPE_TYPE, this);
     dispatcher.registerCollisionCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, BOX_SHAPE_PROXYTYPE, this);
     dispatcher.registerCollisionCreateFunc(BOX_SHAPE_PROXYTYPE, CUSTOM_CONVEX_SHAPE_TYPE, this);
+    dispatcher.registerCollisionCreateFunc(CUSTOM_CONVEX_SHAPE_TYPE, STATIC_PLANE_PROXYTYPE, this);
+    dispatcher.registerCollisionCreateFunc(STATIC_PLANE_PROXYTYPE, CUSTOM_CONVEX_SHAPE_TYPE, this);
 }
 
-int SeparationCullingCreateFunc::algorithm_size() { return static_cast<int>(sizeof(SeparationCulledAlgorithm)); }
+int SeparationCullingCreateFunc::algorithm_size() {
+    return static_cast<int>(std::max(sizeof(SeparationCulledAlgorithm), sizeof(PlaneSeparationCulledAlgorithm)));
+}
 
 }  // namespace fallrecon

@@ -36,9 +36,10 @@ double separating_axis_gap(const btCollisionShape& a, const btTransform& ta, con
                            const btTransform& tb, double enough = std::numeric_limits<double>::infinity());
 
 // Creates the culling algorithm for a pair; install() registers it with a
-// dispatcher for ellipsoid-ellipsoid and ellipsoid-box pairs, wrapping the
-// configuration's own convex-convex algorithm (the same penetration solver
-// and perturbation settings). The configuration's algorithm pool must hold
+// dispatcher for ellipsoid-ellipsoid, ellipsoid-box and ellipsoid-plane
+// pairs, wrapping the configuration's own convex-convex and convex-plane
+// algorithms (the same penetration solver and perturbation settings; a
+// plane is culled along its normal). The configuration's algorithm pool must hold
 // the wrapper: btDefaultCollisionConstructionInfo::
 // m_customCollisionAlgorithmMaxElementSize >= algorithm_size(). Must outlive
 // the dispatcher's pairs.
@@ -55,6 +56,8 @@ private:
     btConvexPenetrationDepthSolver* penetration_solver_;
     int perturbation_iterations_;
     int perturbation_threshold_;
+    int plane_perturbation_iterations_;
+    int plane_perturbation_threshold_;
     SeparationCullingStats* stats_;
 };
 
