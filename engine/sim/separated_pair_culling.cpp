@@ -4,6 +4,7 @@
 #include <cmath>
 #include <new>
 #include <stdexcept>
+#include <utility>
 
 #include <BulletCollision/CollisionDispatch/btConvexConvexAlgorithm.h>
 #include <BulletCollision/CollisionDispatch/btConvexPlaneCollisionAlgorithm.h>
@@ -98,17 +99,62 @@ double model_gap(const AxisShapeModel& ma, const btTransform& ta, const AxisShap
     return best;
 }
 
-class SeparationCulledAlgorithm final : public btCollisionAlgorithm {
+// What the culled algorithms share: Bullet's own algorithm for the pair, to
+// which every test not proved apart goes untouched, and the counters.
+template <class Inner>
+class CulledAlgorithm : public btCollisionAlgorithm {
+public:
+    btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1, const btDispatcherInfo& dispatch,
+                                   btManifoldResult* result) override {
+        return inner_.calculateTimeOfImpact(body0, body1, dispatch, result);
+    }
+
+    void getAllContactManifolds(btManifoldArray& manifolds) override { inner_.getAllContactManifolds(manifolds); }
+
+protected:
+    template <class... InnerArguments>
+    CulledAlgorithm(const btCollisionAlgorithmConstructionInfo& info, SeparationCullingStats* stats,
+                    InnerArguments&&... inner)
+        : btCollisionAlgorithm(info), inner_(std::forward<InnerArguments>(inner)...), stats_(stats) {}
+
+    void delegate(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
+                  const btDispatcherInfo& dispatch, btManifoldResult* result) {
+        inner_.processCollision(body0, body1, dispatch, result);
+        if (stats_) ++stats_->delegated;
+    }
+
+    // A test proved apart: what Bullet's algorithm does after finding
+    // nothing, the manifold's points that no longer hold dropped (the
+    // convex-plane algorithm refreshes only a manifold that has points).
+    void culled(btManifoldResult* result, btPersistentManifold* manifold, bool refresh) {
+        result->setPersistentManifold(manifold);
+        if (refresh) result->refreshContactPoints();
+        if (stats_) ++stats_->culled;
+    }
+
+    // Margin for rounding: Bullet's distance is an upper estimate of the
+    // true one, the bound a lower one; 0.1 um is far above both rounding
+    // errors and far below any contact length.
+    static double enough(const btPersistentManifold& manifold, const btManifoldResult& result) {
+        return manifold.getContactBreakingThreshold() + result.m_closestPointDistanceThreshold + 1e-7;
+    }
+
+    Inner inner_;
+
+private:
+    SeparationCullingStats* stats_;
+};
+
+class SeparationCulledAlgorithm final : public CulledAlgorithm<btConvexConvexAlgorithm> {
 public:
     SeparationCulledAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
                               const btCollisionObjectWrapper* body1, btConvexPenetrationDepthSolver* solver,
                               int perturbation_iterations, int perturbation_threshold, SeparationCullingStats* stats)
-        : btCollisionAlgorithm(info),
-          inner_(info.m_manifold, info, body0, body1, solver, perturbation_iterations, perturbation_threshold),
+        : CulledAlgorithm(info, stats, info.m_manifold, info, body0, body1, solver, perturbation_iterations,
+                          perturbation_threshold),
           shape0_(axis_shape_model(*body0->getCollisionShape())),
           shape1_(axis_shape_model(*body1->getCollisionShape())),
-          may_cull_(info.m_manifold == nullptr),
-          stats_(stats) {}
+          may_cull_(info.m_manifold == nullptr) {}
 
     void processCollision(const btCollisionObjectWrapper* body0, const btCollisionObjectWrapper* body1,
                           const btDispatcherInfo& dispatch, btManifoldResult* result) override {
@@ -117,38 +163,20 @@ public:
         // (A manifold shared from outside is refreshed by its owner, not by
         // Bullet's algorithm: such a pair always goes to Bullet.)
         btPersistentManifold* manifold = const_cast<btPersistentManifold*>(inner_.getManifold());
-        if (manifold && may_cull_) {
-            const double keep = manifold->getContactBreakingThreshold() + result->m_closestPointDistanceThreshold;
-            // Margin for rounding: GJK's distance is an upper estimate of
-            // the true one, the bound a lower one; 0.1 um is far above both
-            // rounding errors and far below any contact length.
-            const double enough = keep + 1e-7;
-            if (body0->getCollisionShape() == shape0_.shape && body1->getCollisionShape() == shape1_.shape &&
-                model_gap(shape0_, body0->getWorldTransform(), shape1_, body1->getWorldTransform(), enough) > enough) {
-                // What btConvexConvexAlgorithm does after a GJK that adds
-                // nothing: drop the manifold's points that no longer hold.
-                result->setPersistentManifold(manifold);
-                result->refreshContactPoints();
-                if (stats_) ++stats_->culled;
+        if (manifold && may_cull_ && body0->getCollisionShape() == shape0_.shape &&
+            body1->getCollisionShape() == shape1_.shape) {
+            const double keep = enough(*manifold, *result);
+            if (model_gap(shape0_, body0->getWorldTransform(), shape1_, body1->getWorldTransform(), keep) > keep) {
+                culled(result, manifold, true);
                 return;
             }
         }
-        inner_.processCollision(body0, body1, dispatch, result);
-        if (stats_) ++stats_->delegated;
+        delegate(body0, body1, dispatch, result);
     }
-
-    btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1, const btDispatcherInfo& dispatch,
-                                   btManifoldResult* result) override {
-        return inner_.calculateTimeOfImpact(body0, body1, dispatch, result);
-    }
-
-    void getAllContactManifolds(btManifoldArray& manifolds) override { inner_.getAllContactManifolds(manifolds); }
 
 private:
-    btConvexConvexAlgorithm inner_;
     AxisShapeModel shape0_, shape1_;
     bool may_cull_;
-    SeparationCullingStats* stats_;
 };
 
 // An ellipsoid against a static plane, culled the same way. Bullet's
@@ -161,17 +189,15 @@ private:
 // would add nothing, so only its closing refresh is done. (Bullet perturbs
 // the shape for more points only for polyhedral shapes, which an ellipsoid
 // is not.)
-class PlaneSeparationCulledAlgorithm final : public btCollisionAlgorithm {
+class PlaneSeparationCulledAlgorithm final : public CulledAlgorithm<btConvexPlaneCollisionAlgorithm> {
 public:
     PlaneSeparationCulledAlgorithm(const btCollisionAlgorithmConstructionInfo& info, const btCollisionObjectWrapper* body0,
                                    const btCollisionObjectWrapper* body1, bool swapped, int perturbation_iterations,
                                    int perturbation_threshold, SeparationCullingStats* stats)
-        : btCollisionAlgorithm(info),
-          inner_(info.m_manifold, info, body0, body1, swapped, perturbation_iterations, perturbation_threshold),
+        : CulledAlgorithm(info, stats, info.m_manifold, info, body0, body1, swapped, perturbation_iterations,
+                          perturbation_threshold),
           swapped_(swapped),
-          stats_(stats) {
-        const btCollisionObjectWrapper* convex = swapped ? body1 : body0;
-        shape_ = axis_shape_model(*convex->getCollisionShape());
+          shape_(axis_shape_model(*(swapped ? body1 : body0)->getCollisionShape())) {
         // The manifold, when the algorithm made it (as Bullet's own refresh
         // requires); one shared from outside is never culled.
         if (!info.m_manifold) {
@@ -192,32 +218,18 @@ public:
             const btVector3& n = surface->getPlaneNormal();
             const AxisShape ellipsoid(shape_, convex->getWorldTransform());
             const double gap = n.dot(ellipsoid.center) - surface->getPlaneConstant() - ellipsoid.extent(-n);
-            // The same rounding margin as for the other pairs.
-            const double enough = manifold_->getContactBreakingThreshold() + result->m_closestPointDistanceThreshold + 1e-7;
-            if (gap > enough) {
-                result->setPersistentManifold(manifold_);
-                if (manifold_->getNumContacts()) result->refreshContactPoints();
-                if (stats_) ++stats_->culled;
+            if (gap > enough(*manifold_, *result)) {
+                culled(result, manifold_, manifold_->getNumContacts() > 0);
                 return;
             }
         }
-        inner_.processCollision(body0, body1, dispatch, result);
-        if (stats_) ++stats_->delegated;
+        delegate(body0, body1, dispatch, result);
     }
-
-    btScalar calculateTimeOfImpact(btCollisionObject* body0, btCollisionObject* body1, const btDispatcherInfo& dispatch,
-                                   btManifoldResult* result) override {
-        return inner_.calculateTimeOfImpact(body0, body1, dispatch, result);
-    }
-
-    void getAllContactManifolds(btManifoldArray& manifolds) override { inner_.getAllContactManifolds(manifolds); }
 
 private:
-    btConvexPlaneCollisionAlgorithm inner_;
     bool swapped_;
     AxisShapeModel shape_;
     btPersistentManifold* manifold_ = nullptr;
-    SeparationCullingStats* stats_;
 };
 
 }  // namespace

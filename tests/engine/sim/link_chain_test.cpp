@@ -33,13 +33,20 @@ void randomise(btMultiBody& mb, std::mt19937& rng) {
     for (int k = 0; k < mb.getNumLinks(); ++k) mb.setJointPos(k, angle(rng));
 }
 
-TEST(LinkChain, GivesBulletsOwnTransformsToTheLastBit) {
+// The android's multibody in a world, in a random configuration.
+class LinkChainTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        std::mt19937 rng(11);
+        randomise(mb, rng);
+    }
     const BodyModel body = build_android(Subject{});
     const MultibodyLayout layout = make_multibody_layout(body);
-    BulletWorld world(body, layout, test::floor_scene(), SimulationSettings{});
+    BulletWorld world{body, layout, test::floor_scene(), SimulationSettings{}};
     btMultiBody& mb = world.multibody();
-    std::mt19937 rng(11);
-    randomise(mb, rng);
+};
+
+TEST_F(LinkChainTest, GivesBulletsOwnTransformsToTheLastBit) {
 
     btAlignedObjectArray<btQuaternion> w2l;
     btAlignedObjectArray<btVector3> origins;
@@ -76,13 +83,7 @@ TEST(LinkChain, GivesBulletsOwnTransformsToTheLastBit) {
     EXPECT_EQ(with_collider, static_cast<int>(body.segments.size()) - 1);  // the root is the base collider
 }
 
-TEST(LinkChain, IsCurrentOnlyAtTheConfigurationItWasWalkedAt) {
-    const BodyModel body = build_android(Subject{});
-    const MultibodyLayout layout = make_multibody_layout(body);
-    BulletWorld world(body, layout, test::floor_scene(), SimulationSettings{});
-    btMultiBody& mb = world.multibody();
-    std::mt19937 rng(5);
-    randomise(mb, rng);
+TEST_F(LinkChainTest, IsCurrentOnlyAtTheConfigurationItWasWalkedAt) {
     LinkChain chain;
     EXPECT_FALSE(chain.current(mb));  // never walked
     chain.compute(mb);

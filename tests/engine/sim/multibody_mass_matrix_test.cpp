@@ -228,17 +228,28 @@ TEST(SpdFactor, FactorsATreeSparseMatrixWithoutFillIn) {
 // The solve in halves: y = L^-T x is zero off the path of a sparse x to the
 // root (and the half solve along that path alone gives it), y_a . y_b =
 // a^T A^-1 b, and completing y is solve(), bit for bit.
-TEST(SpdFactor, HalfSolvesGiveTheInverseFormAndCompleteToTheSolve) {
-    std::mt19937 rng(11);
+// Two chains off a three-coordinate trunk, and a branch off the first.
+const std::vector<int> kTree = {-1, 0, 1, 2, 3, 4, 2, 6, 7, 4, 9};
+
+// A random SPD matrix LᵀL with the tree's pattern (L non-zero only at a
+// coordinate's ancestors).
+Eigen::MatrixXd random_tree_matrix(const std::vector<int>& parent, std::mt19937& rng) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const std::vector<int> parent = {-1, 0, 1, 2, 3, 4, 2, 6, 7, 4, 9};
     const int n = static_cast<int>(parent.size());
     Eigen::MatrixXd lower = Eigen::MatrixXd::Zero(n, n);
     for (int i = 0; i < n; ++i) {
         lower(i, i) = 1.0 + std::abs(u(rng));
         for (int j = parent[i]; j >= 0; j = parent[j]) lower(i, j) = u(rng);
     }
-    const Eigen::MatrixXd a = lower.transpose() * lower;
+    return lower.transpose() * lower;
+}
+
+TEST(SpdFactor, HalfSolvesGiveTheInverseFormAndCompleteToTheSolve) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const std::vector<int>& parent = kTree;
+    const int n = static_cast<int>(parent.size());
+    const Eigen::MatrixXd a = random_tree_matrix(parent, rng);
     SpdFactor tree;
     ASSERT_TRUE(tree.compute(a, parent));
     // x on coordinate 8 (path 8, 7, 6, 2, 1, 0) and b dense.
@@ -282,14 +293,9 @@ TEST(SpdFactor, HalfSolvesGiveTheInverseFormAndCompleteToTheSolve) {
 TEST(SpdFactor, ADiagonalShiftGivesTheShiftedMatrixsFactor) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    const std::vector<int> parent = {-1, 0, 1, 2, 3, 4, 2, 6, 7, 4, 9};
+    const std::vector<int>& parent = kTree;
     const int n = static_cast<int>(parent.size());
-    Eigen::MatrixXd lower = Eigen::MatrixXd::Zero(n, n);
-    for (int i = 0; i < n; ++i) {
-        lower(i, i) = 1.0 + std::abs(u(rng));
-        for (int j = parent[i]; j >= 0; j = parent[j]) lower(i, j) = u(rng);
-    }
-    const Eigen::MatrixXd a = lower.transpose() * lower;
+    const Eigen::MatrixXd a = random_tree_matrix(parent, rng);
     std::vector<double> shift(n, 0.0);
     for (const int i : {1, 4, 8, 10}) shift[i] = 0.3 * (1.0 + u(rng));  // some DOFs only, as the rows
     Eigen::MatrixXd shifted = a;
