@@ -1,4 +1,4 @@
-// fallrecon bench speed | convergence
+// fallrecon bench speed | convergence | sweep (app/bench_sweep.cpp)
 //
 // speed: wall and CPU time per trial of the benchmark fall on one thread, with
 // everything on, self-collision off and hard stops off (issue 3, "Speed").
@@ -13,6 +13,7 @@
 // comparison can converge. JSON on stdout (and --out), a summary on stderr.
 
 #include "command_bench.hpp"
+#include "bench_sweep.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -399,8 +400,8 @@ void add_common(CLI::App* command, CommonOptions& options) {
 Runner register_bench_command(CLI::App& app) {
     auto speed = std::make_shared<SpeedOptions>();
     auto convergence = std::make_shared<ConvergenceOptions>();
-    CLI::App* command = app.add_subcommand("bench", "Engine benchmarks: one-core speed per trial, and step/iteration "
-                                                    "convergence over a screening design.");
+    CLI::App* command = app.add_subcommand("bench", "Engine benchmarks: one-core speed per trial, step/iteration "
+                                                    "convergence over a screening design, and a whole sweep's wall time.");
     command->require_subcommand(1);
     CLI::App* speed_command = command->add_subcommand(
         "speed", "Median wall/CPU ms per trial on one thread (default case cases/examples/stairwell_fall.json): all "
@@ -415,8 +416,11 @@ Runner register_bench_command(CLI::App& app) {
     convergence_command->add_option("--threads", convergence->threads, "Worker threads (default: all cores)");
     convergence_command->add_option("--levels", convergence->levels, "Levels per unknown (default: each unknown's)")
         ->check(CLI::Range(2, 9));
-    return [speed, convergence, speed_command] {
+    auto sweep = std::make_shared<BenchSweepOptions>();
+    CLI::App* sweep_command = add_bench_sweep_command(*command, *sweep);
+    return [speed, convergence, sweep, speed_command, sweep_command] {
         if (speed_command->parsed()) return run_speed(*speed);
+        if (sweep_command->parsed()) return run_bench_sweep(*sweep);
         return run_convergence(*convergence);
     };
 }

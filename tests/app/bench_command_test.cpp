@@ -1,4 +1,4 @@
-// fallrecon bench convergence / speed, run as the built CLI on tiny designs
+// fallrecon bench convergence / speed / sweep, run as the built CLI on tiny designs
 // (2 levels, a few simulated milliseconds per trial).
 
 #include <gtest/gtest.h>
@@ -98,6 +98,39 @@ TEST(BenchCommand, SpeedReportsEveryVariant) {
     EXPECT_EQ(j.at("variants")[1].at("self_collision"), false);
     EXPECT_EQ(j.at("variants")[2].at("joint_limits"), false);
     for (const nlohmann::json& v : j.at("variants")) EXPECT_GT(v.at("steps").get<int>(), 0);
+}
+
+const std::string kStairwellCase = std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json";
+
+TEST(BenchCommand, SweepAlternatesThreadCountsAndFindsTheRunsIdentical) {
+    const auto out = temp_file("sweep.json");
+    ASSERT_EQ(run("bench sweep --case " + kStairwellCase +
+                  " --levels 2 --hold omega --hold y --set simulation.max_time_s=0.05 --repeats 2 --threads 2 --quiet --out " +
+                  out.string()),
+              0);
+    const nlohmann::json j = read_json(out);
+    EXPECT_EQ(j.at("format"), "fallrecon-bench-sweep");
+    EXPECT_EQ(j.at("trials"), 8);  // theta, v, x at 2 levels
+    ASSERT_EQ(j.at("held").size(), 2u);
+    EXPECT_EQ(j.at("held")[0].at("name"), "omega");
+    EXPECT_EQ(j.at("held")[0].at("value"), 0.0);  // the middle of -10..10 deg/s
+    EXPECT_EQ(j.at("varied"), nlohmann::json::array({"theta", "v", "x"}));
+    ASSERT_EQ(j.at("runs").size(), 4u);
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(j.at("runs")[i].at("threads"), i % 2 == 0 ? 2 : 1) << i;
+        EXPECT_GT(j.at("runs")[i].at("wall_s").get<double>(), 0.0);
+    }
+    EXPECT_TRUE(j.at("bit_identical").get<bool>());
+    EXPECT_TRUE(j.at("by_threads").contains("1"));
+    EXPECT_TRUE(j.at("by_threads").contains("2"));
+    EXPECT_GT(j.at("speed_up").get<double>(), 0.0);
+    int counted = 0;
+    for (const auto& [status, n] : j.at("status_counts").items()) counted += n.get<int>();
+    EXPECT_EQ(counted, 8);
+}
+
+TEST(BenchCommand, SweepHoldingAnUnknownTheCaseLacksIsAnInputError) {
+    EXPECT_EQ(run("bench sweep --case " + kStairwellCase + " --levels 2 --hold bogus --quiet"), 2);
 }
 
 TEST(BenchCommand, BadLevelsIsAUsageError) {
