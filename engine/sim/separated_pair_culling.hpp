@@ -1,5 +1,6 @@
 #pragma once
-// Skips Bullet's GJK for collision pairs that a separating axis proves apart.
+// Skips Bullet's GJK for collision pairs that a separating axis proves apart
+// (and its convex-plane test for an ellipsoid far above a plane).
 //
 // The broadphase pairs every two colliders whose boxes overlap; most such
 // pairs of a falling body (an arm beside the torso, a thigh above the slab)

@@ -139,5 +139,28 @@ TEST(SeparatedPairCulling, WholeFallsAreBitIdenticalWithAndWithoutIt) {
     EXPECT_GT(crouched_on.settings.at("collision.pair_tests_culled"), 0.0);
 }
 
+// An ellipsoid dropped 1 m onto a plane (no other pair in the world): the
+// plane test is culled while it falls, runs once it is near, and the drop
+// ends the same to the last bit as with Bullet's test every step.
+TEST(SeparatedPairCulling, AFallOntoAPlaneIsCulledAboveItAndBitIdentical) {
+    InitialConditions drop;
+    drop.lift_m = 1.0;
+    SimulationSettings settings;
+    settings.max_time_s = 1.0;
+    const BodyModel ball = test::single_ellipsoid();
+    const SimulationResult on = simulate(ball, test::floor_scene(), drop, settings, culling(true));
+    const SimulationResult off = simulate(ball, test::floor_scene(), drop, settings, culling(false));
+    test::expect_bit_identical(on, off, "ellipsoid onto a plane");
+    ASSERT_FALSE(on.contacts.empty());
+    EXPECT_EQ(on.contacts.front().other, "floor");
+    const double culled = on.settings.at("collision.pair_tests_culled");
+    const double run = on.settings.at("collision.pair_tests_run");
+    std::printf("MEASURED ellipsoid onto a plane: %.0f plane tests culled, %.0f run\n", culled, run);
+    // Free fall from 1 m lasts 0.45 s (about 108 steps) before the ball is
+    // within the contact threshold.
+    EXPECT_GT(culled, 90.0);
+    EXPECT_GT(run, 0.0);
+}
+
 }  // namespace
 }  // namespace fallrecon
