@@ -13,6 +13,7 @@
 #include "fallrecon/error.hpp"
 #include "fallrecon/version.hpp"
 #include "search/designs.hpp"
+#include "search/progress_bar.hpp"
 #include "search/reconstruct/prepared_case.hpp"
 #include "search/run_trials.hpp"
 
@@ -103,6 +104,7 @@ int run_bench_sweep(const BenchSweepOptions& options) {
         search::RunOptions run;
         run.threads = order[i];
         run.resume = false;
+        run.progress = search::make_stderr_progress(options.quiet);  // a bar on a terminal only
         const auto started = std::chrono::steady_clock::now();
         search::RunResult result = search::run_trials(design, evaluator, run);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
