@@ -1,9 +1,9 @@
 #include "bench_sweep.hpp"
+#include "bench_output.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <thread>
@@ -138,13 +138,7 @@ int run_bench_sweep(const BenchSweepOptions& options) {
     out["status_counts"] = counts;
     if (const search::TrialRecord* best = search::best_record(first.records)) out["best_objective_m"] = best->outcome.objective;
 
-    const std::string text = out.dump(2) + "\n";
-    std::cout << text;
-    if (!options.out.empty()) {
-        std::ofstream file(options.out);
-        if (!file) throw InputError(options.out, "", "a writable output file");
-        file << text;
-    }
+    emit_bench_json(out, options.out);
     if (!options.quiet) {
         std::cerr << design.points.size() << " trials: median " << median(walls[parallel]) << " s on " << parallel
                   << " threads";

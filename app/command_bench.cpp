@@ -13,6 +13,7 @@
 // comparison can converge. JSON on stdout (and --out), a summary on stderr.
 
 #include "command_bench.hpp"
+#include "bench_output.hpp"
 #include "bench_sweep.hpp"
 
 #include <algorithm>
@@ -100,15 +101,7 @@ double quantile(std::vector<double> values, double p) {
     return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-void emit(const nlohmann::json& record, const CommonOptions& options) {
-    const std::string text = record.dump(2) + "\n";
-    std::cout << text;
-    if (!options.out.empty()) {
-        std::ofstream file(options.out);
-        if (!file) throw InputError(options.out, "", "a writable output file");
-        file << text;
-    }
-}
+void emit(const nlohmann::json& record, const CommonOptions& options) { emit_bench_json(record, options.out); }
 
 // ---------------------------------------------------------------- speed ----
 

@@ -133,6 +133,12 @@ TEST(BenchCommand, SweepHoldingAnUnknownTheCaseLacksIsAnInputError) {
     EXPECT_EQ(run("bench sweep --case " + kStairwellCase + " --levels 2 --hold bogus --quiet"), 2);
 }
 
+TEST(BenchCommand, AnUnwritableOutIsAnInputErrorAndLeavesNoFile) {
+    const std::string out = std::string(FALLRECON_TEST_TMP) + "/bench_command/no_such_folder/speed.json";
+    EXPECT_EQ(run("bench speed --case " + kExampleCase + " --trials 1 --max-time 0.05 --quiet --out " + out), 2);
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(BenchCommand, BadLevelsIsAUsageError) {
     EXPECT_EQ(run("bench convergence --case " + kExampleCase + " --levels 1"), 2);
 }
