@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -46,14 +47,19 @@ double median(std::vector<double> values) {
     return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-// Objectives and statuses equal, trial by trial, to the last bit.
+// Equal to the last bit, a NaN equal to a NaN (an unstable trial's).
+bool same_number(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// Statuses, objectives and per-segment distances equal, trial by trial.
 bool same_trials(const search::RunResult& a, const search::RunResult& b) {
     if (a.records.size() != b.records.size()) return false;
     for (std::size_t i = 0; i < a.records.size(); ++i) {
         const search::TrialOutcome& x = a.records[i].outcome;
         const search::TrialOutcome& y = b.records[i].outcome;
-        if (x.status != y.status || x.per_segment != y.per_segment) return false;
-        if (!(x.objective == y.objective) && !(x.objective != x.objective && y.objective != y.objective)) return false;
+        if (x.status != y.status || !same_number(x.objective, y.objective)) return false;
+        if (x.per_segment.size() != y.per_segment.size()) return false;
+        for (auto p = x.per_segment.begin(), q = y.per_segment.begin(); p != x.per_segment.end(); ++p, ++q)
+            if (p->first != q->first || !same_number(p->second, q->second)) return false;
     }
     return true;
 }
