@@ -551,6 +551,7 @@ btMultiBodyDynamicsWorld& BulletWorld::world() { return *impl_->world; }
 
 ImplicitJointRows* BulletWorld::joint_rows() { return impl_->joint_rows.get(); }
 int BulletWorld::joint_rows_unsolved() const { return impl_->solver.unsolved_steps(); }
+int BulletWorld::stop_rows_unsolved() const { return impl_->solver.unsolved_stop_steps(); }
 
 void BulletWorld::step(double h) { impl_->world->stepSimulation(h, 0, h); }
 

@@ -139,6 +139,9 @@ public:
     // Steps whose joint rows the eliminating solver could not solve (M + h G
     // not positive definite; 0 for any valid body): the trial flags them.
     int joint_rows_unsolved() const;
+    // Steps whose hard-stop rows (SimulationSettings::stop_rows) were left
+    // unsolved: the trial flags them.
+    int stop_rows_unsolved() const;
 
     // One step of exactly h: the caller has added this step's forces.
     void step(double h);

@@ -9,6 +9,7 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlySetup(btCollisionObject** 
                                                             btTypedConstraint** constraints, int numConstraints,
                                                             const btContactSolverInfo& info, btIDebugDraw* debugDrawer) {
     eliminating_ = built_directly_ = half_responses_ = false;
+    stop_rows_.resize(0);
     // M~ at the configuration the rows are built at (the set-up changes no
     // position): convertContacts, called from Bullet's set-up, needs it.
     if (rows_ && body_ && rows_->eliminated()) eliminating_ = factor_effective_mass(info);
@@ -25,6 +26,12 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlySetup(btCollisionObject** 
              {&m_multiBodyNormalContactConstraints, &m_multiBodyFrictionContactConstraints,
               &m_multiBodyTorsionalFrictionContactConstraints, &m_multiBodySpinningFrictionContactConstraints})
             for (int i = 0; i < rows->size(); ++i) rewrite_row((*rows)[i], info.m_sor);
+    }
+    if (rows_ && !rows_->stops().empty()) {
+        if (built_directly_)
+            build_stop_rows(info);
+        else
+            ++unsolved_stop_steps_;
     }
     // The joint terms' velocity change, before the contacts' iterations (which
     // accumulate their own changes separately and add them at the end).
@@ -74,7 +81,7 @@ bool FallConstraintSolver::factor_effective_mass(const btContactSolverInfo& info
         shift_[slot] = h * gain * (rows_->target_velocity(d) - body_->getVelocityVector()[slot]);
         any = true;
     }
-    if (!any) return false;
+    if (!any && rows_->stops().empty()) return false;
     if (!factor_.compute(mass->active(), mass->active_parents(), diagonal_gain_)) {
         ++unsolved_steps_;  // the trial ends unstable with the reason
         return false;

@@ -82,6 +82,10 @@ public:
     // body built here; otherwise Bullet's. Steps that used them.
     void set_row_space_iterations(bool on) { row_space_ = on; }
     int row_space_steps() const { return row_space_steps_; }
+    // (Sub)steps whose hard-stop rows (ImplicitJointRows::stops) could not
+    // be solved because the row-space iterations did not apply; 0 in every
+    // bundled case.
+    int unsolved_stop_steps() const { return unsolved_stop_steps_; }
 
 protected:
     btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies, btPersistentManifold** manifolds,
@@ -116,6 +120,10 @@ private:
     void build_row(btMultiBodySolverConstraint& row, const btVector3& normal, btManifoldPoint& point,
                    const btContactSolverInfo& info, bool friction, const RowSide* sides);
     void build_non_contact_rows(const btContactSolverInfo& info);
+    // sim/fall_stop_rows.cpp: the hard stops' one-sided rows, after the
+    // contacts' and in their own storage (Bullet knows nothing of them).
+    void build_stop_rows(const btContactSolverInfo& info);
+    int contact_row_count() const;
 
     // sim/fall_row_space_iterations.cpp. Rows are numbered normal rows
     // first, then friction rows.
@@ -161,7 +169,9 @@ private:
     // The direct rows' responses hold only their first half, L^-T J^T
     // (sim/fall_contact_rows.cpp), until complete_responses().
     bool half_responses_ = false;
-    int unsolved_steps_ = 0, rewritten_steps_ = 0;
+    int unsolved_steps_ = 0, rewritten_steps_ = 0, unsolved_stop_steps_ = 0;
+    btAlignedObjectArray<btMultiBodySolverConstraint> stop_rows_;
+    std::vector<double> stop_half_;  // each stop row's L^-T J^T, n per row
 };
 
 }  // namespace fallrecon

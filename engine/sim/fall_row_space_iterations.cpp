@@ -43,14 +43,21 @@ bool FallConstraintSolver::row_space_applies(const btContactSolverInfo& info) co
     return m_multiBodyFrictionContactConstraints.size() == 2 * m_multiBodyNormalContactConstraints.size();
 }
 
+int FallConstraintSolver::contact_row_count() const {
+    return m_multiBodyNormalContactConstraints.size() + m_multiBodyFrictionContactConstraints.size();
+}
+
 btMultiBodySolverConstraint& FallConstraintSolver::row(int r) {
     const int normals = m_multiBodyNormalContactConstraints.size();
-    return r < normals ? m_multiBodyNormalContactConstraints[r] : m_multiBodyFrictionContactConstraints[r - normals];
+    if (r < normals) return m_multiBodyNormalContactConstraints[r];
+    const int contacts = contact_row_count();
+    return r < contacts ? m_multiBodyFrictionContactConstraints[r - normals] : stop_rows_[r - contacts];
 }
 
 void FallConstraintSolver::build_row_coupling() {
     const int n = 6 + body_->getNumDofs();
-    const int rows = m_multiBodyNormalContactConstraints.size() + m_multiBodyFrictionContactConstraints.size();
+    const int contacts = contact_row_count();
+    const int rows = contacts + stop_rows_.size();
     // Each row's half response y = L^-T J^T summed over its sides (both on
     // the body for a contact between two of its segments), and its non-zero
     // entries: y is zero off the paths from the root to the segments
@@ -59,8 +66,16 @@ void FallConstraintSolver::build_row_coupling() {
     half_entries_.clear();
     half_begin_.assign(1, 0);
     for (int r = 0; r < rows; ++r) {
-        const btMultiBodySolverConstraint& c = row(r);
         double* half = &row_half_[static_cast<std::size_t>(r) * n];
+        if (r >= contacts) {
+            const double* stop = &stop_half_[static_cast<std::size_t>(r - contacts) * n];
+            std::copy(stop, stop + n, half);
+            for (int k = 0; k < n; ++k)
+                if (half[k] != 0.0) half_entries_.push_back({k, half[k]});
+            half_begin_.push_back(static_cast<int>(half_entries_.size()));
+            continue;
+        }
+        const btMultiBodySolverConstraint& c = row(r);
         const bool on_a = c.m_multiBodyA == body_, on_b = c.m_multiBodyB == body_;
         const btScalar* first = &m_data.m_deltaVelocitiesUnitImpulse[on_a ? c.m_jacAindex : c.m_jacBindex];
         if (on_a && on_b) {
@@ -171,6 +186,7 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlyIterations(btCollisionObje
                                                                  const btContactSolverInfo& info,
                                                                  btIDebugDraw* debugDrawer) {
     if (!row_space_applies(info)) {
+        if (stop_rows_.size()) ++unsolved_stop_steps_;
         complete_responses();
         return btMultiBodyConstraintSolver::solveGroupCacheFriendlyIterations(
             bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, info, debugDrawer);
@@ -184,6 +200,8 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlyIterations(btCollisionObje
         double residual = 0.0;  // squared, the largest over the rows (btMax keeps a NaN from a disabled row)
         auto keep = [&](double r) { residual = residual > r * r ? residual : r * r; };
         if (iteration < info.m_numIterations) {
+            // The stops first, as Bullet takes its non-contact rows first.
+            for (int s = 0; s < stop_rows_.size(); ++s) keep(resolve_row(normals + frictions + s));
             for (int r = 0; r < normals; ++r) keep(resolve_row(r));
             for (int f = 0; f + 1 < frictions; f += 2) {
                 btMultiBodySolverConstraint& fa = m_multiBodyFrictionContactConstraints[f];
@@ -214,7 +232,7 @@ btScalar FallConstraintSolver::solveGroupCacheFriendlyIterations(btCollisionObje
     // L^-1 (Y lambda), into the body's pending change (Bullet's world adds
     // it to the velocity after the solve) and the solver's copy of it.
     const int n = 6 + body_->getNumDofs();
-    const int rows = normals + frictions;
+    const int rows = normals + frictions + stop_rows_.size();
     velocity_change_.assign(n, 0.0);
     for (int r = 0; r < rows; ++r) {
         const double impulse = row(r).m_appliedImpulse;

@@ -51,6 +51,26 @@ public:
     double last_torque(int dof, double h) { return getAppliedImpulse(dof) / h; }
     int rows_solved() const { return rows_solved_; }
 
+    // A hard stop as a one-sided row of the contacts' solve
+    // (SimulationSettings::stop_rows): the row may only push the DOF back
+    // into its range, with the stop law's spring linearised like a
+    // compliant contact, F = g + (h k) v_in(t+h) >= 0 (g the stop's torque
+    // beyond the curve, k its slope, both of the law's tangent at the end of
+    // step penetration the trial predicts; v_in the rate into the stop).
+    // g < 0: the DOF is short of where that tangent pushes, and the row acts
+    // only if it would get there (a speculative contact). Solved with the
+    // actual mobility, contacts included, which the per-DOF formula's
+    // free-floating (M^-1)_ii is not.
+    struct StopRow {
+        int dof = 0;
+        double sign = 1.0;  // +1: lower limit (pushes q up), -1: upper
+        double torque_Nm = 0.0;
+        double stiffness_Nm_per_rad = 0.0;
+    };
+    void clear_stops() { stops_.clear(); }
+    void add_stop(const StopRow& stop) { stops_.push_back(stop); }
+    const std::vector<StopRow>& stops() const { return stops_; }
+
     void finalizeMultiDof() override;
     int getIslandIdA() const override;
     int getIslandIdB() const override { return getIslandIdA(); }
@@ -61,6 +81,7 @@ public:
 private:
     std::vector<int> dof_links_;
     std::vector<double> gain_, target_velocity_;
+    std::vector<StopRow> stops_;
     int rows_solved_ = 0;
     bool eliminated_ = false;
     const MultibodyMassMatrix* mass_ = nullptr;

@@ -73,6 +73,7 @@ public:
         elastic_.resize(n_dofs_);
         theta_.resize(n_dofs_);
         q_lin_.resize(n_dofs_);
+        stop_predicted_.assign(n_dofs_, 0);
         inverse_inertia_.assign(n_dofs_, 0.0);
         joint_inverse_inertia_ = Eigen::MatrixXd::Zero(n_dofs_, n_dofs_);
         rhs_.resize(n_dofs_);
@@ -124,6 +125,7 @@ private:
         return pushes_[i].kind == PushKind::velocity_change || pushes_[i].duration_s <= 0.0;
     }
     void add_drive_torques(double h);
+    void add_stop_row(int dof, double h);
     void sample(double t);
     bool state_is_finite() const;
     double mechanical_energy() const { return state_.kinetic_energy() + state_.potential_energy(gravity_) + spring_; }
@@ -159,6 +161,8 @@ private:
     std::vector<double> q_before_;
     std::vector<LawSample> elastic_before_;
     std::vector<double> q_lin_;
+    std::vector<double> stop_probe_;  // angles at a limit, for a stop not yet entered
+    std::vector<char> stop_predicted_;  // in its stop now or by the end of the step
     std::vector<double> inverse_inertia_;
     Eigen::MatrixXd joint_inverse_inertia_;  // (M^-1) joint block, base free
     MultibodyMassMatrix mass_;
@@ -598,10 +602,16 @@ void Trial::do_step(double h) {
     // it engages in the step that would cross the limit, not one step late).
     const std::vector<double>& q = state_.q();
     const std::vector<double>& qdot = state_.qdot();
+    // The hard stops as one-sided rows need the rows eliminated (the
+    // default); while a prescribed motion tracks, every DOF is a row anyway.
+    const bool stop_rows = settings_.stop_rows && rows && rows->eliminated() && !tracking;
+    if (rows) rows->clear_stops();
     for (int d = 0; d < n_dofs_; ++d) {
         const bool stop = settings_.joint_limits &&
                           (laws_.beyond_range(d, q[d]) || laws_.beyond_range(d, q[d] + h * qdot[d]));
-        theta_[d] = stop ? 1.0 : options_.spring_theta;
+        stop_predicted_[d] = stop;
+        // A stop row takes the stop; the curve keeps its trapezoidal step.
+        theta_[d] = stop && !stop_rows ? 1.0 : options_.spring_theta;
         q_lin_[d] = q[d] + theta_[d] * h * qdot[d];
     }
     // Diagonal semi-implicit torque for the DOFs inside their range. The
@@ -649,13 +659,19 @@ void Trial::do_step(double h) {
         std::vector<int> stops;
         for (int d = 0; d < n_dofs_; ++d) {
             const bool in_stop = theta_[d] == 1.0 && settings_.joint_limits && laws_.beyond_range(d, q_lin_[d]);
+            if (stop_rows && stop_predicted_[d]) {
+                add_stop_row(d, h);
+                continue;
+            }
             // Rows carry damping; an undamped DOF (damping off, or c = 0)
             // keeps the formula, whose trapezoidal spring conserves energy
             // better than an iteratively solved row (android tumbling in the
             // air: 0.58 % drift with rows against < 0.5 % without).
             const bool undamped = !(laws_.damping(d) > 0.0) && !drives_.has_spring(d) && !drives_.has_active(d);
             // A stiff Kelvin-Voigt spring (a locked joint, effects) is a stop too.
-            const bool stiff = in_stop || stiff_spring_[d];
+            // With the stops as rows, a stiff spring is an eliminated row
+            // too (solved exactly, so its stiffness needs no iterations).
+            const bool stiff = in_stop || (stiff_spring_[d] && !stop_rows);
             if ((stiff && !options_.stops_in_solver_rows) || undamped) {
                 rows->set_row(d, 0.0, 0.0);
                 in_row_[d] = 0;
@@ -759,6 +775,53 @@ void Trial::do_step(double h) {
     }
 }
 
+// A DOF in its hard stop with SimulationSettings::stop_rows: its curve and
+// damping stay the DOF's joint row (or its formula when undamped), and the
+// stop's excess over the curve becomes a one-sided row of the contacts'
+// solve (ImplicitJointRows::StopRow), which sees the mobility the body
+// actually has.
+void Trial::add_stop_row(int d, double h) {
+    ImplicitJointRows* rows = world_.joint_rows();
+    const std::vector<double>& q = state_.q();
+    const std::vector<double>& qdot = state_.qdot();
+    // The stop's share of the law at q_lin leaves the DOF's own terms.
+    const LawSample law = laws_.elastic(d, q_lin_);
+    const LawSample curve = laws_.curve(d, q_lin_);
+    rhs_[d] -= law.torque_Nm - curve.torque_Nm;
+    implicit_gain_[d] -= theta_[d] * h * (std::max(0.0, law.stiffness_Nm_per_rad) - std::max(0.0, curve.stiffness_Nm_per_rad));
+    const bool undamped = !(laws_.damping(d) > 0.0) && !drives_.has_spring(d) && !drives_.has_active(d);
+    if (undamped || !(implicit_gain_[d] > 0.0)) {
+        rows->set_row(d, 0.0, 0.0);
+        in_row_[d] = 0;
+    } else {
+        torque_[d] = rhs_[d] + implicit_gain_[d] * qdot[d];
+        rows->set_row(d, implicit_gain_[d], 0.0);
+        in_row_[d] = 1;
+    }
+    // The stop's spring linearised at the penetration predicted for the end
+    // of the step, d_p = d + h max(0, rate in): the stop stiffens
+    // exponentially (1000 times within 2 degrees, docs/passive-laws.md), and
+    // its tangent at the current penetration would let the DOF sink far past
+    // the point where the law stops it. Its tangent at d_p, taken at d, is
+    // the row's torque (negative while the DOF is short of where the tangent
+    // starts to push, which makes the row speculative).
+    const DofRange& range = laws_.dof(d).range;
+    ImplicitJointRows::StopRow stop;
+    stop.dof = d;
+    const bool upper = q[d] > range.upper_rad || q[d] + h * qdot[d] > range.upper_rad;
+    stop.sign = upper ? -1.0 : 1.0;
+    const double limit = upper ? range.upper_rad : range.lower_rad;
+    const double penetration = -stop.sign * (q[d] - limit);
+    const double predicted = penetration + h * std::max(0.0, -stop.sign * qdot[d]);
+    stop_probe_ = q;
+    stop_probe_[d] = limit - stop.sign * std::max(predicted, 1e-9);
+    const LawSample full = laws_.elastic(d, stop_probe_);
+    const LawSample own = laws_.curve(d, stop_probe_);
+    stop.stiffness_Nm_per_rad = std::max(0.0, full.stiffness_Nm_per_rad - own.stiffness_Nm_per_rad);
+    stop.torque_Nm = stop.sign * (full.torque_Nm - own.torque_Nm) + stop.stiffness_Nm_per_rad * (penetration - predicted);
+    rows->add_stop(stop);
+}
+
 // The joint drives' terms (docs/effects.md), added to the passive laws'
 // semi-implicit torque: Kelvin-Voigt springs as part of the law, motions and
 // torque pulses on top of it (their share is recorded for the work account).
@@ -851,6 +914,12 @@ SimulationResult Trial::run() {
             result.status_reason = "NaN or infinite state at t = " + format_number(t_) + " s";
             break;
         }
+        if (world_.stop_rows_unsolved() > 0) {
+            result.status = TrialStatus::unstable;
+            result.status_reason = "the hard stops' rows could not be solved (a contact the row-space solve does not cover) at t = " +
+                                   format_number(t_) + " s";
+            break;
+        }
         if (world_.joint_rows_unsolved() > 0) {
             result.status = TrialStatus::unstable;
             result.status_reason = "the joint laws' implicit terms could not be solved (mass matrix not positive definite) at t = " +
@@ -909,6 +978,7 @@ SimulationResult Trial::run() {
     result.settings["contacts"] = settings_.contacts;
     result.settings["contact_resolution"] = settings_.contact_resolution;
     result.settings["single_point_contacts"] = settings_.single_point_contacts;
+    result.settings["stop_rows"] = settings_.stop_rows;
     result.settings["rest.kinetic_energy_J"] = settings_.rest.kinetic_energy_J;
     result.settings["rest.hold_s"] = settings_.rest.hold_s;
     result.settings["rest.min_time_s"] = settings_.rest.min_time_s;

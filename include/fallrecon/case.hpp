@@ -179,6 +179,11 @@ struct SimulationSettings {
     // measured with the manifold's points (docs/engine.md, "One point per
     // pair").
     bool single_point_contacts = false;
+    // Hard stops as one-sided rows of the contacts' solve, with the stop
+    // law's stiffness, instead of the per-DOF formula with the free-floating
+    // inverse inertia (docs/engine.md, "Stops as one-sided rows"). Off by
+    // default: every figure of the repository was measured with the formula.
+    bool stop_rows = false;
     RestCriterion rest;
     // Energy growth beyond this (J, relative to the energy put in) flags the trial unstable.
     double energy_growth_tolerance_J = 5.0;

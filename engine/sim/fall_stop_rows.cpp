@@ -1,0 +1,62 @@
+// The hard stops as one-sided rows of the contacts' solve
+// (SimulationSettings::stop_rows; ImplicitJointRows::StopRow).
+//
+// The per-DOF formula stops a DOF with the torque its free-floating inverse
+// inertia (M^-1)_ii says is enough. When the distal segment is held by a
+// contact that mobility is far too large, so the stop yields by an amount
+// that depends on the step (its effective stiffness is about 1 / (h^2 m)).
+// A row of the contacts' solve sees the mobility the body actually has,
+// contacts included, through M~ = M + h G and the coupling with the contact
+// rows (sim/fall_row_space_iterations.cpp).
+//
+// Each row is built like a compliant contact's normal row: Jacobian
+// sign * e_slot on the DOF's coordinate, impulse >= 0 (the stop only pushes
+// the DOF back into its range), and the stop's spring linearised at the
+// current angle, F(t+h) = g + h k v_in(t+h), which in Bullet's row form is
+// cfm = 1 / (h^2 k) and a positional term g / (h k) (for a linear stop,
+// g = k d: Bullet's contact erp / h times the penetration d). A DOF still
+// inside its range (distance > 0) gets a speculative row: it may reach the
+// limit within the step, not pass it.
+
+#include <algorithm>
+
+#include "sim/fall_constraint_solver.hpp"
+#include "sim/implicit_joint_rows.hpp"
+
+namespace fallrecon {
+
+void FallConstraintSolver::build_stop_rows(const btContactSolverInfo& info) {
+    const double h = info.m_timeStep;
+    const int n = 6 + body_->getNumDofs();
+    const int first = n - factor_.size();
+    const btScalar* velocity = body_->getVelocityVector();
+    const std::vector<ImplicitJointRows::StopRow>& stops = rows_->stops();
+    stop_half_.assign(stops.size() * static_cast<std::size_t>(n), 0.0);
+    for (std::size_t i = 0; i < stops.size(); ++i) {
+        const ImplicitJointRows::StopRow& stop = stops[i];
+        const int slot = 6 + body_->getLink(rows_->dof_link(stop.dof)).m_dofOffset;
+        double* half = &stop_half_[i * static_cast<std::size_t>(n)];
+        half[slot] = stop.sign;
+        factor_.half_solve_path(half + first, slot - first);
+        double diagonal = 0.0;
+        for (int k = first; k < n; ++k) diagonal += half[k] * half[k];
+        const double stiffness = std::max(stop.stiffness_Nm_per_rad, 1e-9);
+        const double cfm = 1.0 / (h * h * stiffness);
+        diagonal += cfm;
+        btMultiBodySolverConstraint& row = stop_rows_.expandNonInitializing();
+        row = btMultiBodySolverConstraint();
+        row.m_jacDiagABInv = diagonal > SIMD_EPSILON ? info.m_sor / diagonal : 0.0;
+        // The rate out of the stop after the joint terms' shift.
+        const double outward = stop.sign * (velocity[slot] + shift_[slot]);
+        const double velocity_error = -outward, positional_error = stop.torque_Nm / (h * stiffness);
+        row.m_rhs = (positional_error + velocity_error) * row.m_jacDiagABInv;
+        row.m_cfm = cfm * row.m_jacDiagABInv;
+        row.m_lowerLimit = 0.0;
+        row.m_upperLimit = 1e10;
+        row.m_appliedImpulse = 0.0;
+        row.m_appliedPushImpulse = 0.0;
+        row.m_orgDofIndex = stop.dof;
+    }
+}
+
+}  // namespace fallrecon

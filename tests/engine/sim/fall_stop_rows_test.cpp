@@ -1,0 +1,96 @@
+// The hard stops as one-sided rows of the contacts' solve
+// (simulation.stop_rows, engine/sim/fall_stop_rows.cpp): the stop must still
+// hold, stay stable at violent entries, never add energy, and give the
+// same head force at h and h/2 on the validation fall whose knees land in
+// their stops (the first version of these rows blew up there).
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "fallrecon/effects.hpp"
+#include "fallrecon/simulation.hpp"
+#include "scene/case_json.hpp"
+#include "test_bodies.hpp"
+
+namespace fallrecon {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double total_energy(const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; }
+
+TEST(StopRows, JointDrivenPastItsRangeOvershootsAtMostThreeDegrees) {
+    const double upper_deg = 30.0;
+    const BodyModel body = test::pendulum(20.0, 0.5, -30.0, upper_deg, 40.0);
+    SimulationSettings settings;
+    settings.contacts = false;
+    settings.max_time_s = 0.6;
+    settings.sample_rate_hz = 1e4;  // every step
+    settings.stop_rows = true;
+    InitialConditions initial;
+    initial.push.enabled = true;
+    initial.push.kind = PushKind::impulse;
+    initial.push.segment = "lower";
+    initial.push.impulse_N_s = 20.0;  // about 30 rad/s of knee flexion
+    initial.push.direction = Vec3(-1, 0, 0);
+    const SimulationResult r = simulate(body, test::empty_scene(false), initial, settings);
+    ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
+    EXPECT_EQ(r.settings.at("stop_rows"), 1.0);
+    double worst = -1e9;
+    for (const auto& s : r.trajectory) {
+        Quat rel = s.segments[0].orientation.conjugate() * s.segments[1].orientation;
+        if (rel.w() < 0.0) rel.coeffs() *= -1.0;
+        worst = std::max(worst, 2.0 * std::atan2(rel.y(), rel.w()));
+    }
+    std::printf("MEASURED overshoot with stop rows: %.2f deg\n", worst / kDeg - upper_deg);
+    EXPECT_GT(worst, upper_deg * kDeg);  // it did reach the stop
+    EXPECT_LE(worst - upper_deg * kDeg, 3.0 * kDeg);
+}
+
+TEST(StopRows, EnergyNeverIncreasesWithDampingContactsLimits) {
+    InitialConditions initial;
+    initial.lift_m = 1.0;
+    initial.angular_velocity_rad_s = Vec3(2.0, 4.0, 0.0);
+    SimulationSettings settings;
+    settings.max_time_s = 3.0;
+    settings.sample_rate_hz = 1000.0;
+    settings.stop_rows = true;
+    const SimulationResult r = simulate(test::chain(), test::floor_scene(), initial, settings);
+    ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
+    const double e0 = total_energy(r.trajectory.front());
+    double worst_growth = -1e9;
+    for (const auto& s : r.trajectory) worst_growth = std::max(worst_growth, total_energy(s) - e0 - s.input_J);
+    std::printf("MEASURED largest energy growth with stop rows: %.3f J\n", worst_growth);
+    EXPECT_LT(worst_growth, 0.5);  // the tolerance of the formula's test
+}
+
+// Validation scenario 3 (seed 003 Table 4: the dummy kneels and falls
+// forward): the knees land at 0.74 s with the knee, hip and lumbar DOFs in
+// their stops, and the rigid thoracic spine is a 10,000 N m/deg spring.
+SimulationResult kneeling_fall(double step_s) {
+    char step[64];
+    std::snprintf(step, sizeof step, "simulation.step_s=%.17g", step_s);
+    const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/validation/scenario3.json",
+                             {"simulation.stop_rows=true", step});
+    const CaseTrial trial = case_trial(c);  // with its effects (head skin, locked spine, prescribed kneeling)
+    return simulate(trial.body, trial.scene, trial.initial, trial.settings);
+}
+
+TEST(StopRows, KneelingFallIsStableAndItsHeadForceDoesNotDependOnTheStep) {
+    const SimulationResult coarse = kneeling_fall(1.0 / 240.0);
+    const SimulationResult half = kneeling_fall(1.0 / 480.0);
+    ASSERT_EQ(coarse.status, TrialStatus::ok) << coarse.status_reason;
+    ASSERT_EQ(half.status, TrialStatus::ok) << half.status_reason;
+    std::printf("MEASURED kneeling fall head peak with stop rows: h %.0f N, h/2 %.0f N\n", coarse.head_peak_force_N,
+                half.head_peak_force_N);
+    ASSERT_GT(half.head_peak_force_N, 1000.0);
+    EXPECT_LT(std::abs(coarse.head_peak_force_N - half.head_peak_force_N) / half.head_peak_force_N, 0.05);
+}
+
+}  // namespace
+}  // namespace fallrecon
