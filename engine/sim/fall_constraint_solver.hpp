@@ -126,7 +126,7 @@ private:
     int contact_row_count() const;
 
     // sim/fall_row_space_iterations.cpp. Rows are numbered normal rows
-    // first, then friction rows.
+    // first, then friction rows, then the hard stops' rows.
     bool row_space_applies(const btContactSolverInfo& info) const;
     btMultiBodySolverConstraint& row(int r);
     void build_row_coupling();
