@@ -23,6 +23,11 @@ NumericalVariant contact_points_variant(bool single_point_contacts) {
     return {"one contact point per pair", "simulation.single_point_contacts", 1.0, {}};
 }
 
+NumericalVariant stop_model_variant(bool stop_rows) {
+    if (stop_rows) return {"the hard stops by the per-DOF formula", "simulation.stop_rows", 0.0, {}};
+    return {"the hard stops as solver rows", "simulation.stop_rows", 1.0, {}};
+}
+
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction) {
     NumericalVariant v{"nudged unknowns", "unknowns", fraction, {}};
     for (const Unknown& u : unknowns)

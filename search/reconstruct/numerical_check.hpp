@@ -65,6 +65,14 @@ constexpr double kResolvedContacts = 0.05;
 // point count decides is not the evidence's.
 NumericalVariant contact_points_variant(bool single_point_contacts);
 
+// The fit again with the other hard-stop model: the stops as one-sided rows
+// of the contacts' solve when the case keeps the per-DOF formula (the
+// default), the formula when it sets simulation.stop_rows. Under a contact
+// the formula's stop yields by an amount that depends on the step
+// (docs/engine.md section 3, "Stops as one-sided rows"), so a verdict that
+// the stop model decides is not the evidence's.
+NumericalVariant stop_model_variant(bool stop_rows);
+
 // Every unknown moved by `fraction` of its range (unknowns with min == max stay).
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);
 

@@ -48,9 +48,10 @@ TEST(Overrides, VectorComponentAndWholeVector) {
 
 TEST(Overrides, BooleanIntegerAndString) {
     const Case c = load_case(stairwell(), {"simulation.self_collision=false", "simulation.solver_iterations=50", "name=renamed",
-                                           "simulation.single_point_contacts=true"});
+                                           "simulation.single_point_contacts=true", "simulation.stop_rows=true"});
     EXPECT_FALSE(c.settings.self_collision);
     EXPECT_TRUE(c.settings.single_point_contacts);
+    EXPECT_TRUE(c.settings.stop_rows);
     EXPECT_EQ(c.settings.solver_iterations, 50);
     EXPECT_EQ(c.name, "renamed");
 }
@@ -59,6 +60,7 @@ TEST(Overrides, BooleanIntegerAndString) {
 TEST(Overrides, NumberForABooleanSwitchIsTrueOrFalse) {
     EXPECT_EQ(case_value_from_number("simulation.single_point_contacts", 1.0), nlohmann::json(true));
     EXPECT_EQ(case_value_from_number("simulation.self_collision", 0.0), nlohmann::json(false));
+    EXPECT_EQ(case_value_from_number("simulation.stop_rows", 1.0), nlohmann::json(true));
     EXPECT_EQ(case_value_from_number("simulation.step_s", 0.5), nlohmann::json(0.5));
     EXPECT_EQ(case_value_from_number("effects.0.stiffness_Nm_per_deg", 3.0), nlohmann::json(3.0));  // raw section
     nlohmann::json c = read_case_file_json(stairwell());
@@ -115,6 +117,8 @@ TEST(Overrides, NonNumericValueWhereANumberIsExpected) {
                              "simulation.self_collision", "true or false");
     test::expect_input_error([] { load_case(stairwell(), {"simulation.single_point_contacts=1"}); }, "--set",
                              "simulation.single_point_contacts", "true or false");
+    test::expect_input_error([] { load_case(stairwell(), {"simulation.stop_rows=yes"}); }, "--set",
+                             "simulation.stop_rows", "true or false");
     test::expect_input_error([] { load_case(stairwell(), {"simulation.solver_iterations=2.5"}); }, "--set",
                              "simulation.solver_iterations", "an integer");
     test::expect_input_error([] { load_case(stairwell(), {"initial.push.direction=[1,0]"}); }, "--set",

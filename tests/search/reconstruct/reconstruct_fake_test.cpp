@@ -194,6 +194,37 @@ TEST(ReconstructFake, ContactPointCheckSwitchesTheCasesContactPointModel) {
     EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.single_point_contacts");
 }
 
+// An engine whose answer moves when the hard stops are solver rows.
+SimulationResult stop_model_sensitive_fall(const BodyModel& body, const Scene& scene, const InitialConditions& initial,
+                                           const SimulationSettings& settings) {
+    SimulationResult r = testing::fake_fall(body, scene, initial, settings);
+    if (settings.stop_rows)
+        for (SegmentState& s : r.final_segments) s.com_m.x() -= 0.3;
+    return r;
+}
+
+TEST(ReconstructFake, StopModelCheckSwitchesTheCasesStopModel) {
+    const NumericalVariant to_rows = stop_model_variant(false);
+    EXPECT_EQ(to_rows.name, "the hard stops as solver rows");
+    EXPECT_EQ(to_rows.path, "simulation.stop_rows");
+    EXPECT_EQ(to_rows.value, 1.0);
+    const NumericalVariant to_formula = stop_model_variant(true);
+    EXPECT_EQ(to_formula.name, "the hard stops by the per-DOF formula");
+    EXPECT_EQ(to_formula.value, 0.0);
+
+    const PreparedCase p = testing::prepared(testing::truth_case());
+    ReconstructOptions options;
+    options.threads = 2;
+    options.numerical_variants = {to_rows};
+    const Reconstruction r = reconstruct(p.spec, evaluator_factory(p, stop_model_sensitive_fall), options);
+    ASSERT_TRUE(r.best.has_value());
+    ASSERT_EQ(r.numerical_checks.size(), 1u);
+    EXPECT_EQ(r.numerical_checks[0].outcome.status, "ok") << r.numerical_checks[0].outcome.message;
+    EXPECT_GT(r.numerical_checks[0].change, 0.3);  // every objective segment moved 0.3 m
+    const nlohmann::json j = reconstruction_to_json(r, p.spec, RunRecord{});
+    EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.stop_rows");
+}
+
 TEST(ReconstructFake, NudgeVariantMovesEveryVariedUnknownInsideItsRange) {
     const PreparedCase p = testing::prepared(testing::truth_case());
     std::vector<Unknown> unknowns = p.spec.unknowns;
