@@ -3,7 +3,8 @@
 // speed: wall and CPU time per trial of the benchmark fall on one thread, with
 // everything on, self-collision off and hard stops off (issue 3, "Speed").
 // convergence: a full factorial over the case's unknowns, each trial run at
-// (h, N), (h/2, N) and (h, 2N), and once more at (h, N) with every unknown
+// (h, N), (h/2, N) and (h, 2N) (the h/2 run with the case's
+// contact_resolution halved too, when it sets one), and once more at (h, N) with every unknown
 // nudged by one part in 1e9 of its range; per trial the OBJ2 distance between
 // the final poses of two runs (summed horizontal COM distance of head and both
 // upper legs), its median and 90th percentile, and how many trials change
@@ -212,6 +213,11 @@ struct RunSetting {
     double step_s;
     int iterations;
     double nudge = 0.0;  // every unknown moved by this fraction of its range (reconstruct's nudge size)
+    // > 0: simulation.contact_resolution for this run. With a resolution set,
+    // a loaded contact's substep is resolution / rate, not a fraction of h,
+    // so halving the step must halve it too or the two runs would share
+    // their effective step wherever a contact is loaded.
+    double contact_resolution = 0.0;
 };
 
 
@@ -235,6 +241,8 @@ RunOutcome run_one(const nlohmann::json& base, const std::string& file, const Bo
     }
     set_case_value(json, "simulation.step_s", setting.step_s, "bench");
     set_case_value(json, "simulation.solver_iterations", setting.iterations, "bench");
+    if (setting.contact_resolution > 0.0)
+        set_case_value(json, "simulation.contact_resolution", setting.contact_resolution, "bench");
     const Case c = case_from_json(json, file);
     const CaseTrial trial = case_trial(c, body);
     const auto start = std::chrono::steady_clock::now();
@@ -291,8 +299,11 @@ int run_convergence(ConvergenceOptions options) {
 
     const double h = base_case.settings.step_s;
     const int n = base_case.settings.solver_iterations;
-    const RunSetting settings[] = {
-        {"h_N", h, n}, {"half_h_N", 0.5 * h, n}, {"h_2N", h, 2 * n}, {"h_N_nudged", h, n, reconstruct::kNudgeFraction}};
+    const double r = base_case.settings.contact_resolution;
+    const RunSetting settings[] = {{"h_N", h, n},
+                                   {"half_h_N", 0.5 * h, n, 0.0, 0.5 * r},
+                                   {"h_2N", h, 2 * n},
+                                   {"h_N_nudged", h, n, reconstruct::kNudgeFraction}};
     constexpr int kSettings = 4;
     const std::size_t trials = design.points.size();
     std::vector<std::vector<RunOutcome>> runs(trials, std::vector<RunOutcome>(kSettings));
@@ -331,6 +342,7 @@ int run_convergence(ConvergenceOptions options) {
         setting_list.push_back({{"name", s.name},
                                 {"step_s", s.step_s},
                                 {"solver_iterations", s.iterations},
+                                {"contact_resolution", s.contact_resolution > 0.0 ? s.contact_resolution : r},
                                 {"nudge_fraction_of_range", s.nudge}});
     out["settings"] = setting_list;
     std::vector<double> step_d, iter_d, nudge_d;
@@ -403,8 +415,8 @@ Runner register_bench_command(CLI::App& app) {
     speed_command->add_option("--trials", speed->trials, "Trials per variant (default 7)");
     CLI::App* convergence_command = command->add_subcommand(
         "convergence", "Full factorial over the case's unknowns (default cases/stairwell/stairwell.json) at (h, N), "
-                       "(h/2, N), (h, 2N) and (h, N) with every unknown nudged by 1e-9 of its range: OBJ2 distance median and P90, "
-                       "status changes.");
+                       "(h/2, N) (and half the case's contact_resolution, if set), (h, 2N) and (h, N) with every unknown "
+                       "nudged by 1e-9 of its range: OBJ2 distance median and P90, status changes.");
     add_common(convergence_command, convergence->common);
     convergence_command->add_option("--threads", convergence->threads, "Worker threads (default: all cores)");
     convergence_command->add_option("--levels", convergence->levels, "Levels per unknown (default: each unknown's)")

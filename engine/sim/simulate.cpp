@@ -151,6 +151,10 @@ private:
     // Segments whose contact with some surface is faster than the substep
     // rule lets go unresolved (find_stiff_contacts), and that contact's rate (1/s).
     std::vector<std::pair<int, double>> stiff_contacts_;
+    // With contact_resolution set and self-collision on: for each segment,
+    // the segments it may touch (not joined, not excluded), whose approach
+    // also calls for the resolved substeps.
+    std::vector<std::vector<int>> self_partners_;
     double contact_rate_step_ = 0.0;  // largest h * rate per substep for them
     Vec3 gravity_;
     int n_dofs_ = 0;
@@ -479,6 +483,23 @@ void Trial::find_stiff_contacts() {
             const double zeta = p.damping_N_s_per_m / (2.0 * std::sqrt(p.stiffness_N_per_m * m));
             rate = std::max(rate, zeta <= 1.0 ? w : w * (zeta - std::sqrt(zeta * zeta - 1.0)));
         }
+        // A limb on the torso is a contact too (its law is the segments'
+        // tissues in series): resolved like a surface when the case asks.
+        if (resolve_all && settings_.self_collision) {
+            self_partners_.resize(body_.segments.size());
+            const auto& excluded = world_.excluded_segment_pairs();
+            for (std::size_t t = 0; t < body_.segments.size(); ++t) {
+                if (t == s || !geometry_[t].present) continue;
+                const std::pair<int, int> key(static_cast<int>(std::min(s, t)), static_cast<int>(std::max(s, t)));
+                if (std::find(excluded.begin(), excluded.end(), key) != excluded.end()) continue;
+                const PairMaterial p = world_.material({true, static_cast<int>(s)}, {true, static_cast<int>(t)});
+                if (!(p.stiffness_N_per_m > 0.0)) continue;
+                self_partners_[s].push_back(static_cast<int>(t));
+                const double w = std::sqrt(p.stiffness_N_per_m / m);
+                const double zeta = p.damping_N_s_per_m / (2.0 * std::sqrt(p.stiffness_N_per_m * m));
+                rate = std::max(rate, zeta <= 1.0 ? w : w * (zeta - std::sqrt(zeta * zeta - 1.0)));
+            }
+        }
         if (h * rate / contact_rate_step_ > substeps_needed_beyond)
             stiff_contacts_.emplace_back(static_cast<int>(s), rate);
     }
@@ -512,6 +533,19 @@ double Trial::stiff_contact_rate(double h) const {
                 distance = (p - p.cwiseMax(-half).cwiseMin(half)).norm();
             }
             if (distance - g.bound < speed * 1.5 * h + 0.005) rate = r;
+        }
+        if (rate == r || self_partners_.empty()) continue;
+        for (const int t : self_partners_[s]) {
+            const EllipsoidGeometry& gt = geometry_[t];
+            const SegmentState other = state_.segment_state(t);
+            const Vec3 offset_t = other.orientation.toRotationMatrix() * gt.center_from_com;
+            const double speed_t = state_.segment_velocity(t).norm() +
+                                   state_.segment_angular_velocity(t).norm() * (gt.bound + offset_t.norm());
+            const double gap = (center - (other.com_m + offset_t)).norm() - g.bound - gt.bound;
+            if (gap < (speed + speed_t) * 1.5 * h + 0.005) {
+                rate = r;
+                break;
+            }
         }
     }
     return rate;
@@ -991,6 +1025,10 @@ SimulationResult Trial::run() {
     result.settings["engine.contact_rate_step"] = options_.contact_rate_step;
     result.settings["engine.effective_contact_rate_step"] = contact_rate_step_;
     result.settings["engine.stiff_contact_segments"] = static_cast<double>(stiff_contacts_.size());
+    double self_pairs = 0.0;  // each pair counted once
+    for (std::size_t s = 0; s < self_partners_.size(); ++s)
+        for (const int t : self_partners_[s]) self_pairs += static_cast<int>(s) < t ? 1.0 : 0.0;
+    result.settings["engine.self_contact_pairs"] = self_pairs;
     result.settings["engine.spring_theta"] = options_.spring_theta;
     result.settings["engine.inverse_inertia_refresh_steps"] = options_.inverse_inertia_refresh_steps;
     result.settings["engine.dense_inverse_mass"] = options_.dense_inverse_mass ? 1.0 : 0.0;

@@ -167,9 +167,11 @@ struct SimulationSettings {
     // (rate: the segment's frequency on the contact law, or its slow decay
     // rate when overdamped). 0: the default rule, which substeps impacts and
     // only the contacts that would need more than 4 substeps of h * rate 0.2.
-    // 0.05 converges the stairwell design's final poses to a median 7.9 cm
-    // between h and h/2 (1.01 m with 0) at about 5.5 times the cost
-    // (docs/engine.md, "Resolved contacts").
+    // With self-collision on, segment pairs that may touch are resolved too.
+    // A loaded contact's substep is then r / rate whatever the step, so a
+    // step-halving check must halve r as well: so measured, 0.05 against
+    // 0.025 leaves the stairwell design's final poses a median 11.7 cm apart
+    // (docs/engine.md, "Session 13"), at 4-9 times the cost.
     double contact_resolution = 0.0;
     // One contact point per segment pair, the narrowphase's point of the
     // step, instead of Bullet's persistent manifold of up to four points of

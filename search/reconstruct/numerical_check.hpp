@@ -52,8 +52,9 @@ struct NumericalCheck {
 // iterations and contact resolution `contact_resolution` (0: the engine's
 // default rule): half the step, twice the iterations, and the contacts
 // resolved (to h * rate 0.05, or to half the case's own resolution when it
-// sets one), the resolution at which the stairwell design's final poses
-// converge in the step (docs/engine.md, "Resolved contacts").
+// sets one), the finest resolution measured on the stairwell design, where
+// its final poses still move by a median 11.7 cm between (h, 0.05) and
+// (h/2, 0.025) (docs/engine.md, "Session 13").
 std::vector<NumericalVariant> resolution_variants(double step_s, int iterations, double contact_resolution = 0.0);
 constexpr double kResolvedContacts = 0.05;
 

@@ -77,6 +77,21 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
     }
 }
 
+// With a contact resolution set, a loaded contact's substep is r / rate
+// whatever h is, so the h/2 run halves the resolution too; otherwise both
+// runs would share their effective step wherever a contact is loaded.
+TEST(BenchCommand, ConvergenceHalvesTheContactResolutionWithTheStep) {
+    const auto out = temp_file("convergence_resolved.json");
+    ASSERT_EQ(run("bench convergence --case " + kExampleCase +
+                  " --levels 2 --max-time 0.02 --threads 2 --quiet --set simulation.contact_resolution=0.1 --out " + out.string()),
+              0);
+    const nlohmann::json j = read_json(out);
+    EXPECT_DOUBLE_EQ(j.at("settings")[0].at("contact_resolution").get<double>(), 0.1);
+    EXPECT_DOUBLE_EQ(j.at("settings")[1].at("contact_resolution").get<double>(), 0.05);
+    EXPECT_DOUBLE_EQ(j.at("settings")[2].at("contact_resolution").get<double>(), 0.1);
+    EXPECT_DOUBLE_EQ(j.at("settings")[3].at("contact_resolution").get<double>(), 0.1);
+}
+
 TEST(BenchCommand, ConvergenceResultsDoNotDependOnTheThreadCount) {
     const auto one = temp_file("one_thread.json");
     const auto two = temp_file("two_threads.json");

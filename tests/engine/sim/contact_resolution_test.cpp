@@ -7,12 +7,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "fallrecon/error.hpp"
 #include "fallrecon/simulation.hpp"
+#include "body/android_builder.hpp"
 #include "scene/case_body.hpp"
 #include "scene/case_json.hpp"
 #include "test_bodies.hpp"
@@ -61,6 +63,55 @@ TEST(ContactResolution, ANegativeResolutionIsRejectedWithItsPath) {
         EXPECT_NE(std::string(e.what()).find("simulation.contact_resolution"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find(">= 0"), std::string::npos) << e.what();
     }
+}
+
+// The android crouched and shoved forward lands its arms on its legs
+// (test::crouched_shove). With a contact resolution set, a segment that
+// may touch another is resolved like one on a surface: the substeps a
+// limb-on-limb contact gets are r / rate of the pair's law, so halving the
+// step and the resolution together converges the contact's peak force.
+SimulationResult crouched(double resolution, double step_s, bool self_collision) {
+    static const BodyModel body = build_android(Subject{});
+    SimulationSettings settings;
+    settings.step_s = step_s;
+    settings.max_time_s = 1.2;
+    settings.rest.kinetic_energy_J = -1.0;
+    settings.contact_resolution = resolution;
+    settings.self_collision = self_collision;
+    settings.single_point_contacts = true;
+    settings.stop_rows = true;
+    return simulate(body, test::floor_scene(), test::crouched_shove(), settings);
+}
+
+double largest_segment_pair_peak(const SimulationResult& r, std::string& pair) {
+    double peak = 0.0;
+    for (const ContactEvent& c : r.contacts)
+        if (c.other != "floor" && c.peak_force_N > peak) {
+            peak = c.peak_force_N;
+            pair = c.segment + "-" + c.other;
+        }
+    return peak;
+}
+
+TEST(ContactResolution, SegmentOnSegmentContactsAreResolvedToo) {
+    const double h = 1.0 / 240.0;
+    std::string pair_h, pair_half, pair_quarter;
+    const SimulationResult coarse = crouched(0.05, h, true);
+    const SimulationResult half = crouched(0.025, h / 2, true);
+    const SimulationResult quarter = crouched(0.0125, h / 4, true);
+    const double f_h = largest_segment_pair_peak(coarse, pair_h);
+    const double f_half = largest_segment_pair_peak(half, pair_half);
+    const double f_quarter = largest_segment_pair_peak(quarter, pair_quarter);
+    std::printf("MEASURED segment-segment peak (h, r) %s %.1f N, (h/2, r/2) %s %.1f N, (h/4, r/4) %s %.1f N; steps %ld %ld %ld\n",
+                pair_h.c_str(), f_h, pair_half.c_str(), f_half, pair_quarter.c_str(), f_quarter, coarse.steps, half.steps,
+                quarter.steps);
+    ASSERT_GT(f_quarter, 500.0);  // the arms did land on the legs
+    // Measured 1781, 1925, 2035 N: first order, 7.5 % then 5.4 %.
+    EXPECT_LT(std::abs(f_half - f_quarter) / f_quarter, 0.10);
+    EXPECT_LT(std::abs(f_half - f_quarter), std::abs(f_h - f_half));
+    EXPECT_GT(coarse.settings.at("engine.self_contact_pairs"), 0.0);
+    EXPECT_EQ(crouched(0.05, h, false).settings.at("engine.self_contact_pairs"), 0.0);
+    EXPECT_EQ(crouched(0.0, h, true).settings.at("engine.self_contact_pairs"), 0.0);
 }
 
 }  // namespace
