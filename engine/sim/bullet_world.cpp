@@ -681,6 +681,8 @@ void BulletWorld::record_settings(std::map<std::string, double>& numbers,
     // (Sub)steps whose contact iterations ran in row space.
     numbers["solver.row_space_iterations"] = w.constants.row_space_iterations ? 1 : 0;
     numbers["solver.row_space_steps"] = w.solver.row_space_steps();
+    // Hard-stop rows solved, summed over the (sub)steps (simulation.stop_rows).
+    numbers["solver.stop_rows_solved"] = static_cast<double>(w.solver.stop_rows_built());
     numbers["collision.ellipsoid_margin_m"] = w.constants.collision_margin_m;
     numbers["collision.box_margin_m"] = w.constants.box_margin_m;
     numbers["multibody.velocity_step_by_engine"] = w.world->velocity_step ? 1 : 0;

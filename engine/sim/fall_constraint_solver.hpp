@@ -86,6 +86,8 @@ public:
     // be solved because the row-space iterations did not apply; 0 in every
     // bundled case.
     int unsolved_stop_steps() const { return unsolved_stop_steps_; }
+    // Hard-stop rows built, summed over the (sub)steps.
+    long stop_rows_built() const { return stop_rows_built_; }
 
 protected:
     btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int numBodies, btPersistentManifold** manifolds,
@@ -170,6 +172,7 @@ private:
     // (sim/fall_contact_rows.cpp), until complete_responses().
     bool half_responses_ = false;
     int unsolved_steps_ = 0, rewritten_steps_ = 0, unsolved_stop_steps_ = 0;
+    long stop_rows_built_ = 0;
     btAlignedObjectArray<btMultiBodySolverConstraint> stop_rows_;
     std::vector<double> stop_half_;  // each stop row's L^-T J^T, n per row
 };

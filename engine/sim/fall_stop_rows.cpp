@@ -32,6 +32,7 @@ void FallConstraintSolver::build_stop_rows(const btContactSolverInfo& info) {
     const btScalar* velocity = body_->getVelocityVector();
     const std::vector<ImplicitJointRows::StopRow>& stops = rows_->stops();
     stop_half_.assign(stops.size() * static_cast<std::size_t>(n), 0.0);
+    stop_rows_built_ += static_cast<long>(stops.size());
     for (std::size_t i = 0; i < stops.size(); ++i) {
         const ImplicitJointRows::StopRow& stop = stops[i];
         const int slot = 6 + body_->getLink(rows_->dof_link(stop.dof)).m_dofOffset;

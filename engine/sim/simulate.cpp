@@ -165,7 +165,7 @@ private:
     std::vector<double> q_before_;
     std::vector<LawSample> elastic_before_;
     std::vector<double> q_lin_;
-    std::vector<double> stop_probe_;  // angles at a limit, for a stop not yet entered
+    std::vector<double> stop_probe_;  // the angles with a stop's DOF at its predicted penetration
     std::vector<char> stop_predicted_;  // in its stop now or by the end of the step
     std::vector<double> inverse_inertia_;
     Eigen::MatrixXd joint_inverse_inertia_;  // (M^-1) joint block, base free

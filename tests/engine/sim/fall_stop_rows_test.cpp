@@ -25,31 +25,15 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 double total_energy(const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; }
 
 TEST(StopRows, JointDrivenPastItsRangeOvershootsAtMostThreeDegrees) {
-    const double upper_deg = 30.0;
-    const BodyModel body = test::pendulum(20.0, 0.5, -30.0, upper_deg, 40.0);
-    SimulationSettings settings;
-    settings.contacts = false;
-    settings.max_time_s = 0.6;
-    settings.sample_rate_hz = 1e4;  // every step
-    settings.stop_rows = true;
-    InitialConditions initial;
-    initial.push.enabled = true;
-    initial.push.kind = PushKind::impulse;
-    initial.push.segment = "lower";
-    initial.push.impulse_N_s = 20.0;  // about 30 rad/s of knee flexion
-    initial.push.direction = Vec3(-1, 0, 0);
-    const SimulationResult r = simulate(body, test::empty_scene(false), initial, settings);
+    const SimulationResult r = test::pendulum_shoved_into_its_stop(true);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
     EXPECT_EQ(r.settings.at("stop_rows"), 1.0);
-    double worst = -1e9;
-    for (const auto& s : r.trajectory) {
-        Quat rel = s.segments[0].orientation.conjugate() * s.segments[1].orientation;
-        if (rel.w() < 0.0) rel.coeffs() *= -1.0;
-        worst = std::max(worst, 2.0 * std::atan2(rel.y(), rel.w()));
-    }
-    std::printf("MEASURED overshoot with stop rows: %.2f deg\n", worst / kDeg - upper_deg);
-    EXPECT_GT(worst, upper_deg * kDeg);  // it did reach the stop
-    EXPECT_LE(worst - upper_deg * kDeg, 3.0 * kDeg);
+    EXPECT_GT(r.settings.at("solver.stop_rows_solved"), 0.0);
+    EXPECT_EQ(test::pendulum_shoved_into_its_stop(false).settings.at("solver.stop_rows_solved"), 0.0);
+    const double worst = test::largest_pendulum_angle(r), upper = test::kShovedStopUpperDeg * kDeg;
+    std::printf("MEASURED overshoot with stop rows: %.2f deg\n", (worst - upper) / kDeg);
+    EXPECT_GT(worst, upper);  // it did reach the stop
+    EXPECT_LE(worst - upper, 3.0 * kDeg);
 }
 
 TEST(StopRows, EnergyNeverIncreasesWithDampingContactsLimits) {
@@ -62,6 +46,8 @@ TEST(StopRows, EnergyNeverIncreasesWithDampingContactsLimits) {
     settings.stop_rows = true;
     const SimulationResult r = simulate(test::chain(), test::floor_scene(), initial, settings);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
+    std::printf("MEASURED stop rows solved: %.0f\n", r.settings.at("solver.stop_rows_solved"));
+    EXPECT_GT(r.settings.at("solver.stop_rows_solved"), 0.0);  // the stops did act
     const double e0 = total_energy(r.trajectory.front());
     double worst_growth = -1e9;
     for (const auto& s : r.trajectory) worst_growth = std::max(worst_growth, total_energy(s) - e0 - s.input_J);
@@ -89,6 +75,7 @@ TEST(StopRows, KneelingFallIsStableAndItsHeadForceDoesNotDependOnTheStep) {
     std::printf("MEASURED kneeling fall head peak with stop rows: h %.0f N, h/2 %.0f N\n", coarse.head_peak_force_N,
                 half.head_peak_force_N);
     ASSERT_GT(half.head_peak_force_N, 1000.0);
+    EXPECT_GT(coarse.settings.at("solver.stop_rows_solved"), 0.0);
     EXPECT_LT(std::abs(coarse.head_peak_force_N - half.head_peak_force_N) / half.head_peak_force_N, 0.05);
 }
 

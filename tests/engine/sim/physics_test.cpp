@@ -136,31 +136,11 @@ TEST(Simulate, EnergyNeverIncreasesWithDampingContactsLimits) {
 }
 
 TEST(Simulate, JointDrivenPastItsRangeOvershootsAtMostThreeDegrees) {
-    const double upper_deg = 30.0;
-    // A heavy thigh so that the push bends the knee rather than spinning the pair.
-    const BodyModel body = test::pendulum(20.0, 0.5, -30.0, upper_deg, 40.0);
-    const Scene scene = test::empty_scene(false);
-    SimulationSettings settings;
-    settings.contacts = false;
-    settings.max_time_s = 0.6;
-    settings.sample_rate_hz = 1e4;  // every step
-    InitialConditions initial;
-    initial.push.enabled = true;
-    initial.push.kind = PushKind::impulse;
-    initial.push.segment = "lower";
-    initial.push.impulse_N_s = 20.0;  // about 30 rad/s of knee flexion
-    initial.push.direction = Vec3(-1, 0, 0);
-    const SimulationResult r = simulate(body, scene, initial, settings);
+    const SimulationResult r = test::pendulum_shoved_into_its_stop(false);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
-    double worst = -1e9;
-    for (const auto& s : r.trajectory) {
-        Quat rel = s.segments[0].orientation.conjugate() * s.segments[1].orientation;
-        if (rel.w() < 0.0) rel.coeffs() *= -1.0;
-        const double q = 2.0 * std::atan2(rel.y(), rel.w());
-        worst = std::max(worst, q);
-    }
-    EXPECT_GT(worst, upper_deg * kDeg);  // it did reach the stop
-    EXPECT_LE(worst - upper_deg * kDeg, 3.0 * kDeg) << "overshoot " << (worst / kDeg - upper_deg) << " deg";
+    const double worst = test::largest_pendulum_angle(r), upper = test::kShovedStopUpperDeg * kDeg;
+    EXPECT_GT(worst, upper);  // it did reach the stop
+    EXPECT_LE(worst - upper, 3.0 * kDeg) << "overshoot " << (worst - upper) / kDeg << " deg";
 }
 
 TEST(Simulate, RestDetectionStopsABodyLyingOnTheFloor) {

@@ -189,6 +189,32 @@ int expect_same_contacts(const SimulationResult& a, const SimulationResult& b) {
     return between_segments;
 }
 
+SimulationResult pendulum_shoved_into_its_stop(bool stop_rows) {
+    const BodyModel body = pendulum(20.0, 0.5, -30.0, kShovedStopUpperDeg, 40.0);
+    SimulationSettings settings;
+    settings.contacts = false;
+    settings.max_time_s = 0.6;
+    settings.sample_rate_hz = 1e4;  // every step
+    settings.stop_rows = stop_rows;
+    InitialConditions initial;
+    initial.push.enabled = true;
+    initial.push.kind = PushKind::impulse;
+    initial.push.segment = "lower";
+    initial.push.impulse_N_s = 20.0;
+    initial.push.direction = Vec3(-1, 0, 0);
+    return simulate(body, empty_scene(false), initial, settings);
+}
+
+double largest_pendulum_angle(const SimulationResult& r) {
+    double worst = -1e9;
+    for (const auto& s : r.trajectory) {
+        Quat rel = s.segments[0].orientation.conjugate() * s.segments[1].orientation;
+        if (rel.w() < 0.0) rel.coeffs() *= -1.0;
+        worst = std::max(worst, 2.0 * std::atan2(rel.y(), rel.w()));
+    }
+    return worst;
+}
+
 SimulationResult stairwell_example_fall(const std::vector<std::string>& overrides, const EngineOptions& options) {
     const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/examples/stairwell_fall.json", overrides);
     const BodyModel body = build_case_body(c);

@@ -33,6 +33,14 @@ Scene floor_scene(double stiffness = 2.0e5, double damping = 2.0e3);
 InitialConditions crouched_shove();
 Scene empty_scene(bool gravity = true);
 
+// The pendulum with a 40 kg upper link (so that the push bends the joint
+// rather than spinning the pair) and its lower link shoved at about
+// 30 rad/s into the joint's 30 deg upper limit, in the air, every step
+// sampled; and the largest joint angle over such a run (rad).
+constexpr double kShovedStopUpperDeg = 30.0;
+SimulationResult pendulum_shoved_into_its_stop(bool stop_rows);
+double largest_pendulum_angle(const SimulationResult& r);
+
 // The largest distance between the two runs' final segment COMs (m).
 double largest_final_com_distance(const SimulationResult& a, const SimulationResult& b);
 
