@@ -4,19 +4,21 @@
 // The per-DOF formula stops a DOF with the torque its free-floating inverse
 // inertia (M^-1)_ii says is enough. When the distal segment is held by a
 // contact that mobility is far too large, so the stop yields by an amount
-// that depends on the step (its effective stiffness is about 1 / (h^2 m)).
+// that depends on the step (for the exponential stop the torque it can hold
+// at rest tends to 1 / (h^2 m lambda), whatever the penetration).
 // A row of the contacts' solve sees the mobility the body actually has,
 // contacts included, through M~ = M + h G and the coupling with the contact
 // rows (sim/fall_row_space_iterations.cpp).
 //
 // Each row is built like a compliant contact's normal row: Jacobian
 // sign * e_slot on the DOF's coordinate, impulse >= 0 (the stop only pushes
-// the DOF back into its range), and the stop's spring linearised at the
-// current angle, F(t+h) = g + h k v_in(t+h), which in Bullet's row form is
-// cfm = 1 / (h^2 k) and a positional term g / (h k) (for a linear stop,
-// g = k d: Bullet's contact erp / h times the penetration d). A DOF still
-// inside its range (distance > 0) gets a speculative row: it may reach the
-// limit within the step, not pass it.
+// the DOF back into its range), and the stop's spring linearised as the
+// trial gives it (the law's tangent at the predicted end-of-step
+// penetration, taken at the current one), F(t+h) = g + h k v_in(t+h), which
+// in Bullet's row form is cfm = 1 / (h^2 k) and a positional term g / (h k)
+// (for a linear stop, g = k d: Bullet's contact erp / h times the
+// penetration d). g < 0, a DOF short of where that tangent pushes, makes
+// the row speculative: it acts only if the DOF would get there.
 
 #include <algorithm>
 
