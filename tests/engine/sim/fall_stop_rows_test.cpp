@@ -22,8 +22,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-double total_energy(const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; }
-
 TEST(StopRows, JointDrivenPastItsRangeOvershootsAtMostThreeDegrees) {
     const SimulationResult r = test::pendulum_shoved_into_its_stop(true);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
@@ -37,22 +35,13 @@ TEST(StopRows, JointDrivenPastItsRangeOvershootsAtMostThreeDegrees) {
 }
 
 TEST(StopRows, EnergyNeverIncreasesWithDampingContactsLimits) {
-    InitialConditions initial;
-    initial.lift_m = 1.0;
-    initial.angular_velocity_rad_s = Vec3(2.0, 4.0, 0.0);
-    SimulationSettings settings;
-    settings.max_time_s = 3.0;
-    settings.sample_rate_hz = 1000.0;
-    settings.stop_rows = true;
-    const SimulationResult r = simulate(test::chain(), test::floor_scene(), initial, settings);
+    const SimulationResult r = test::tumbling_chain_drop(true);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
     std::printf("MEASURED stop rows solved: %.0f\n", r.settings.at("solver.stop_rows_solved"));
     EXPECT_GT(r.settings.at("solver.stop_rows_solved"), 0.0);  // the stops did act
-    const double e0 = total_energy(r.trajectory.front());
-    double worst_growth = -1e9;
-    for (const auto& s : r.trajectory) worst_growth = std::max(worst_growth, total_energy(s) - e0 - s.input_J);
-    std::printf("MEASURED largest energy growth with stop rows: %.3f J\n", worst_growth);
-    EXPECT_LT(worst_growth, 0.5);  // the tolerance of the formula's test
+    const double growth = test::largest_energy_growth(r);
+    std::printf("MEASURED largest energy growth with stop rows: %.3f J\n", growth);
+    EXPECT_LT(growth, 0.5);  // the tolerance of the formula's test
 }
 
 // Validation scenario 3 (seed 003 Table 4: the dummy kneels and falls

@@ -116,22 +116,10 @@ TEST(Simulate, EnergyConservedInFlightWithoutDampingContactsLimits) {
 }
 
 TEST(Simulate, EnergyNeverIncreasesWithDampingContactsLimits) {
-    const BodyModel body = test::chain();
-    const Scene scene = test::floor_scene();
-    InitialConditions initial;
-    initial.lift_m = 1.0;
-    initial.angular_velocity_rad_s = Vec3(2.0, 4.0, 0.0);
-    SimulationSettings settings;
-    settings.max_time_s = 3.0;
-    settings.sample_rate_hz = 1000.0;
-    const SimulationResult r = simulate(body, scene, initial, settings);
+    const SimulationResult r = test::tumbling_chain_drop(false);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
-    const double e0 = total_energy(r.trajectory.front());
-    double worst_growth = -1e9;
-    for (std::size_t i = 0; i < r.trajectory.size(); ++i)
-        worst_growth = std::max(worst_growth, total_energy(r.trajectory[i]) - e0 - r.trajectory[i].input_J);
     // Documented tolerance (docs/engine.md): 0.5 J.
-    EXPECT_LT(worst_growth, 0.5);
+    EXPECT_LT(test::largest_energy_growth(r), 0.5);
     EXPECT_GT(r.trajectory.back().dissipated_J, 0.0);
 }
 

@@ -215,6 +215,25 @@ double largest_pendulum_angle(const SimulationResult& r) {
     return worst;
 }
 
+SimulationResult tumbling_chain_drop(bool stop_rows) {
+    InitialConditions initial;
+    initial.lift_m = 1.0;
+    initial.angular_velocity_rad_s = Vec3(2.0, 4.0, 0.0);
+    SimulationSettings settings;
+    settings.max_time_s = 3.0;
+    settings.sample_rate_hz = 1000.0;
+    settings.stop_rows = stop_rows;
+    return simulate(chain(), floor_scene(), initial, settings);
+}
+
+double largest_energy_growth(const SimulationResult& r) {
+    auto total = [](const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; };
+    const double e0 = total(r.trajectory.front());
+    double worst = -1e9;
+    for (const TrajectorySample& s : r.trajectory) worst = std::max(worst, total(s) - e0 - s.input_J);
+    return worst;
+}
+
 SimulationResult stairwell_example_fall(const std::vector<std::string>& overrides, const EngineOptions& options) {
     const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/examples/stairwell_fall.json", overrides);
     const BodyModel body = build_case_body(c);
