@@ -155,6 +155,13 @@ private:
     // the segments it may touch (not joined, not excluded), whose approach
     // also calls for the resolved substeps.
     std::vector<std::vector<int>> self_partners_;
+    // A segment's bounding sphere: its centre and a bound on its points' speed.
+    struct SphereMotion {
+        Vec3 center = Vec3::Zero();
+        double speed = 0.0;
+    };
+    SphereMotion bounding_sphere_motion(int segment) const;
+    mutable std::vector<SphereMotion> sphere_motion_;  // per segment, this call's (segment pairs only)
     double contact_rate_step_ = 0.0;  // largest h * rate per substep for them
     Vec3 gravity_;
     int n_dofs_ = 0;
@@ -463,6 +470,12 @@ bool Trial::impact_ahead(double h) const {
 // friction under it is what makes the fall depend on the step; the case's
 // contact_resolution resolves every such contact (docs/engine.md,
 // "Resolved contacts").
+double contact_rate(const PairMaterial& p, double mass_kg) {
+    const double w = std::sqrt(p.stiffness_N_per_m / mass_kg);
+    const double zeta = p.damping_N_s_per_m / (2.0 * std::sqrt(p.stiffness_N_per_m * mass_kg));
+    return zeta <= 1.0 ? w : w * (zeta - std::sqrt(zeta * zeta - 1.0));
+}
+
 void Trial::find_stiff_contacts() {
     // The case's contact_resolution, when set, applies to every contact that
     // needs more than one step; the default rule only to those that need more
@@ -478,15 +491,13 @@ void Trial::find_stiff_contacts() {
         double rate = 0.0;
         for (std::size_t i = 0; i < scene_.surfaces.size(); ++i) {
             const PairMaterial p = world_.material({true, static_cast<int>(s)}, {false, static_cast<int>(i)});
-            if (!(p.stiffness_N_per_m > 0.0)) continue;
-            const double w = std::sqrt(p.stiffness_N_per_m / m);
-            const double zeta = p.damping_N_s_per_m / (2.0 * std::sqrt(p.stiffness_N_per_m * m));
-            rate = std::max(rate, zeta <= 1.0 ? w : w * (zeta - std::sqrt(zeta * zeta - 1.0)));
+            if (p.stiffness_N_per_m > 0.0) rate = std::max(rate, contact_rate(p, m));
         }
         // A limb on the torso is a contact too (its law is the segments'
         // tissues in series): resolved like a surface when the case asks.
         if (resolve_all && settings_.self_collision) {
             self_partners_.resize(body_.segments.size());
+            sphere_motion_.resize(body_.segments.size());
             const auto& excluded = world_.excluded_segment_pairs();
             for (std::size_t t = 0; t < body_.segments.size(); ++t) {
                 if (t == s || !geometry_[t].present) continue;
@@ -495,9 +506,7 @@ void Trial::find_stiff_contacts() {
                 const PairMaterial p = world_.material({true, static_cast<int>(s)}, {true, static_cast<int>(t)});
                 if (!(p.stiffness_N_per_m > 0.0)) continue;
                 self_partners_[s].push_back(static_cast<int>(t));
-                const double w = std::sqrt(p.stiffness_N_per_m / m);
-                const double zeta = p.damping_N_s_per_m / (2.0 * std::sqrt(p.stiffness_N_per_m * m));
-                rate = std::max(rate, zeta <= 1.0 ? w : w * (zeta - std::sqrt(zeta * zeta - 1.0)));
+                rate = std::max(rate, contact_rate(p, m));
             }
         }
         if (h * rate / contact_rate_step_ > substeps_needed_beyond)
@@ -508,7 +517,19 @@ void Trial::find_stiff_contacts() {
 // The rate of the stiffest such contact that is loaded (more than one body
 // weight in the last step) or may be reached within 1.5 base steps
 // (bounding sphere); 0 when none.
+Trial::SphereMotion Trial::bounding_sphere_motion(int s) const {
+    const EllipsoidGeometry& g = geometry_[s];
+    const SegmentState pose = state_.segment_state(s);
+    const Vec3 offset = pose.orientation.toRotationMatrix() * g.center_from_com;
+    return {pose.com_m + offset,
+            state_.segment_velocity(s).norm() + state_.segment_angular_velocity(s).norm() * (g.bound + offset.norm())};
+}
+
 double Trial::stiff_contact_rate(double h) const {
+    // Segment pairs read every partner's motion: taken once per call.
+    if (!self_partners_.empty())
+        for (std::size_t s = 0; s < self_partners_.size(); ++s)
+            if (geometry_[s].present) sphere_motion_[s] = bounding_sphere_motion(static_cast<int>(s));
     double rate = 0.0;
     for (const auto& [s, r] : stiff_contacts_) {
         if (r <= rate) continue;
@@ -517,11 +538,9 @@ double Trial::stiff_contact_rate(double h) const {
             continue;
         }
         const EllipsoidGeometry& g = geometry_[s];
-        const SegmentState pose = state_.segment_state(s);
-        const Vec3 offset = pose.orientation.toRotationMatrix() * g.center_from_com;
-        const Vec3 center = pose.com_m + offset;
-        const double speed =
-            state_.segment_velocity(s).norm() + state_.segment_angular_velocity(s).norm() * (g.bound + offset.norm());
+        const SphereMotion motion = self_partners_.empty() ? bounding_sphere_motion(s) : sphere_motion_[s];
+        const Vec3& center = motion.center;
+        const double speed = motion.speed;
         for (std::size_t i = 0; i < scene_.surfaces.size(); ++i) {
             const Surface& surface = scene_.surfaces[i];
             double distance = 0.0;
@@ -536,13 +555,9 @@ double Trial::stiff_contact_rate(double h) const {
         }
         if (rate == r || self_partners_.empty()) continue;
         for (const int t : self_partners_[s]) {
-            const EllipsoidGeometry& gt = geometry_[t];
-            const SegmentState other = state_.segment_state(t);
-            const Vec3 offset_t = other.orientation.toRotationMatrix() * gt.center_from_com;
-            const double speed_t = state_.segment_velocity(t).norm() +
-                                   state_.segment_angular_velocity(t).norm() * (gt.bound + offset_t.norm());
-            const double gap = (center - (other.com_m + offset_t)).norm() - g.bound - gt.bound;
-            if (gap < (speed + speed_t) * 1.5 * h + 0.005) {
+            const SphereMotion& other = sphere_motion_[t];
+            const double gap = (center - other.center).norm() - g.bound - geometry_[t].bound;
+            if (gap < (speed + other.speed) * 1.5 * h + 0.005) {
                 rate = r;
                 break;
             }

@@ -77,10 +77,7 @@ TEST(AndroidSimulate, EnergyNeverIncreasesWithEverythingOn) {
     settings.sample_rate_hz = 1000.0;
     const SimulationResult r = simulate(android(), test::floor_scene(), initial, settings);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
-    const double e0 = total_energy(r.trajectory.front());
-    double worst_growth = -1e9;
-    for (const auto& s : r.trajectory) worst_growth = std::max(worst_growth, total_energy(s) - e0 - s.input_J);
-    EXPECT_LT(worst_growth, 1.0);  // documented tolerance, docs/engine.md
+    EXPECT_LT(test::largest_energy_growth(r), 1.0);  // documented tolerance, docs/engine.md
 }
 
 SimulationResult stair_like_fall() {

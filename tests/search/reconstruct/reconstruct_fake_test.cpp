@@ -163,6 +163,26 @@ SimulationResult point_count_sensitive_fall(const BodyModel& body, const Scene& 
     return r;
 }
 
+// Reconstructs the truth case with the one check `variant` on an engine
+// whose answer moves under it, expects the check to have run and to have
+// moved the objective by more than `moved_m`, and returns the JSON record.
+template <class Fall>
+nlohmann::json switch_check_record(const NumericalVariant& variant, Fall fall, double moved_m) {
+    const PreparedCase p = testing::prepared(testing::truth_case());
+    ReconstructOptions options;
+    options.threads = 2;
+    options.numerical_variants = {variant};
+    const Reconstruction r = reconstruct(p.spec, evaluator_factory(p, fall), options);
+    EXPECT_TRUE(r.best.has_value());
+    EXPECT_EQ(r.numerical_checks.size(), 1u);
+    if (!r.best || r.numerical_checks.size() != 1u) return {};
+    EXPECT_EQ(r.numerical_checks[0].outcome.status, "ok") << r.numerical_checks[0].outcome.message;
+    EXPECT_GT(r.numerical_checks[0].change, moved_m);
+    const nlohmann::json j = reconstruction_to_json(r, p.spec, RunRecord{});
+    EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], variant.path);
+    return j;
+}
+
 // The contact-point check sets the case's boolean switch (the search's
 // values are numbers) to the model the case does not use, and its change is
 // measured like any other check's.
@@ -179,17 +199,8 @@ TEST(ReconstructFake, ContactPointCheckSwitchesTheCasesContactPointModel) {
     EXPECT_EQ(case_value_from_number("simulation.step_s", 0.002), nlohmann::json(0.002));
     EXPECT_EQ(case_value_from_number("unknowns", 1e-9), nlohmann::json(1e-9));  // no schema below: as given
 
-    const PreparedCase p = testing::prepared(testing::truth_case());
-    ReconstructOptions options;
-    options.threads = 2;
-    options.numerical_variants = {to_single};
-    const Reconstruction r = reconstruct(p.spec, evaluator_factory(p, point_count_sensitive_fall), options);
-    ASSERT_TRUE(r.best.has_value());
-    ASSERT_EQ(r.numerical_checks.size(), 1u);
-    EXPECT_EQ(r.numerical_checks[0].outcome.status, "ok") << r.numerical_checks[0].outcome.message;
     // Every objective segment moved 0.25 m sideways.
-    EXPECT_GT(r.numerical_checks[0].change, 0.25);
-    const nlohmann::json j = reconstruction_to_json(r, p.spec, RunRecord{});
+    const nlohmann::json j = switch_check_record(to_single, point_count_sensitive_fall, 0.25);
     EXPECT_EQ(j["best"]["numerical_checks"][0]["variant"], "one contact point per pair");
     EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.single_point_contacts");
 }
@@ -212,16 +223,8 @@ TEST(ReconstructFake, StopModelCheckSwitchesTheCasesStopModel) {
     EXPECT_EQ(to_formula.name, "the hard stops by the per-DOF formula");
     EXPECT_EQ(to_formula.value, 0.0);
 
-    const PreparedCase p = testing::prepared(testing::truth_case());
-    ReconstructOptions options;
-    options.threads = 2;
-    options.numerical_variants = {to_rows};
-    const Reconstruction r = reconstruct(p.spec, evaluator_factory(p, stop_model_sensitive_fall), options);
-    ASSERT_TRUE(r.best.has_value());
-    ASSERT_EQ(r.numerical_checks.size(), 1u);
-    EXPECT_EQ(r.numerical_checks[0].outcome.status, "ok") << r.numerical_checks[0].outcome.message;
-    EXPECT_GT(r.numerical_checks[0].change, 0.3);  // every objective segment moved 0.3 m
-    const nlohmann::json j = reconstruction_to_json(r, p.spec, RunRecord{});
+    // Every objective segment moved 0.3 m.
+    const nlohmann::json j = switch_check_record(to_rows, stop_model_sensitive_fall, 0.3);
     EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.stop_rows");
 }
 
