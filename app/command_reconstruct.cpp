@@ -40,7 +40,7 @@ int run_reconstruct(const ReconstructOptions& options) {
     run.numerical_variants = resolution_variants(prepared.c.settings.step_s, prepared.c.settings.solver_iterations,
                                                  prepared.c.settings.contact_resolution);
     run.numerical_variants.push_back(contact_points_variant(prepared.c.settings.single_point_contacts));
-    run.numerical_variants.push_back(stop_model_variant(prepared.c.settings.stop_rows));
+    run.numerical_variants.push_back(stop_model_variant(prepared.c.settings.stop_rows, prepared.c.settings.rigid_stops));
     for (NumericalVariant& nudge : nudge_variants(prepared.spec.unknowns, kDefaultNudges))
         run.numerical_variants.push_back(std::move(nudge));
     install_interrupt_handler();

@@ -80,6 +80,7 @@ SchemaNode build_case_schema() {
                                {"contact_resolution", number()},
                                {"single_point_contacts", boolean()},
                                {"stop_rows", boolean()},
+                               {"rigid_stops", boolean()},
                                {"rest", object({{"kinetic_energy_J", number()}, {"hold_s", number()}, {"min_time_s", number()}})},
                                {"energy_growth_tolerance_J", number()}})},
         {"effects", leaf(SchemaKind::raw_array)},

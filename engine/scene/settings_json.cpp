@@ -22,6 +22,7 @@ SimulationSettings read_settings(const Located& s) {
     r.contact_resolution = s.number_or("contact_resolution", r.contact_resolution);
     r.single_point_contacts = s.boolean_or("single_point_contacts", r.single_point_contacts);
     r.stop_rows = s.boolean_or("stop_rows", r.stop_rows);
+    r.rigid_stops = s.boolean_or("rigid_stops", r.rigid_stops);
     if (!(r.contact_resolution >= 0.0))
         s.child("contact_resolution").fail("a contact resolution (largest h * rate per substep) >= 0, 0 for the default rule");
     if (s.has("rest")) {
@@ -52,6 +53,7 @@ nlohmann::json settings_to_json(const SimulationSettings& s) {
             {"contact_resolution", s.contact_resolution},
             {"single_point_contacts", s.single_point_contacts},
             {"stop_rows", s.stop_rows},
+            {"rigid_stops", s.rigid_stops},
             {"rest", {{"kinetic_energy_J", s.rest.kinetic_energy_J}, {"hold_s", s.rest.hold_s}, {"min_time_s", s.rest.min_time_s}}},
             {"energy_growth_tolerance_J", s.energy_growth_tolerance_J}};
 }

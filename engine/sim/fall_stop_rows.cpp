@@ -19,6 +19,12 @@
 // (for a linear stop, g = k d: Bullet's contact erp / h times the
 // penetration d). g < 0, a DOF short of where that tangent pushes, makes
 // the row speculative: it acts only if the DOF would get there.
+//
+// A rigid stop (SimulationSettings::rigid_stops) is the same row without
+// compliance: the rate into the stop after the step is at most the
+// distance left to the limit over h (speculative, so the DOF ends the step
+// on the limit with its rate into it gone: an inelastic stop, at any step),
+// and a DOF found past the limit is led back at penetration / relaxation.
 
 #include <algorithm>
 
@@ -43,15 +49,20 @@ void FallConstraintSolver::build_stop_rows(const btContactSolverInfo& info) {
         factor_.half_solve_path(half + first, slot - first);
         double diagonal = 0.0;
         for (int k = first; k < n; ++k) diagonal += half[k] * half[k];
+        const bool rigid = stop.rigid_relaxation_s > 0.0;
         const double stiffness = std::max(stop.stiffness_Nm_per_rad, 1e-9);
-        const double cfm = 1.0 / (h * h * stiffness);
+        const double cfm = rigid ? 0.0 : 1.0 / (h * h * stiffness);
         diagonal += cfm;
         btMultiBodySolverConstraint& row = stop_rows_.expandNonInitializing();
         row = btMultiBodySolverConstraint();
         row.m_jacDiagABInv = diagonal > SIMD_EPSILON ? info.m_sor / diagonal : 0.0;
         // The rate out of the stop after the joint terms' shift.
         const double outward = stop.sign * (velocity[slot] + shift_[slot]);
-        const double velocity_error = -outward, positional_error = stop.torque_Nm / (h * stiffness);
+        const double velocity_error = -outward;
+        double positional_error = stop.torque_Nm / (h * stiffness);
+        if (rigid)
+            positional_error = stop.penetration_rad < 0.0 ? stop.penetration_rad / h
+                                                          : stop.penetration_rad / std::max(stop.rigid_relaxation_s, h);
         row.m_rhs = (positional_error + velocity_error) * row.m_jacDiagABInv;
         row.m_cfm = cfm * row.m_jacDiagABInv;
         row.m_lowerLimit = 0.0;

@@ -66,6 +66,12 @@ public:
         double sign = 1.0;  // +1: lower limit (pushes q up), -1: upper
         double torque_Nm = 0.0;
         double stiffness_Nm_per_rad = 0.0;
+        // SimulationSettings::rigid_stops: > 0 makes the row a rigid limit
+        // (no compliance) that leads a DOF found past it back at
+        // penetration / this time; short of the limit it is speculative (it
+        // lets the DOF reach the limit within the step, no further).
+        double rigid_relaxation_s = 0.0;
+        double penetration_rad = 0.0;  // past the limit: > 0
     };
     void clear_stops() { stops_.clear(); }
     void add_stop(const StopRow& stop) { stops_.push_back(stop); }

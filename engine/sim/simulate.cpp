@@ -10,6 +10,7 @@
 
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include "body/degrees.hpp"
 #include "fallrecon/error.hpp"
 #include "sim/body_state.hpp"
 #include "sim/contact_recorder.hpp"
@@ -205,6 +206,7 @@ private:
     long substeps_taken_ = 0;
     double spring_ = 0.0;
     double input_ = 0.0;
+    double largest_stop_penetration_ = 0.0;  // rad, over the stop rows of the trial
     double initial_energy_ = 0.0;
     std::vector<Push> pushes_;
     std::vector<bool> push_done_;
@@ -653,7 +655,7 @@ void Trial::do_step(double h) {
     const std::vector<double>& qdot = state_.qdot();
     // The hard stops as one-sided rows need the rows eliminated (the
     // default); while a prescribed motion tracks, every DOF is a row anyway.
-    const bool stop_rows = settings_.stop_rows && rows && rows->eliminated() && !tracking;
+    const bool stop_rows = (settings_.stop_rows || settings_.rigid_stops) && rows && rows->eliminated() && !tracking;
     if (rows) rows->clear_stops();
     for (int d = 0; d < n_dofs_; ++d) {
         const bool stop = settings_.joint_limits &&
@@ -861,6 +863,13 @@ void Trial::add_stop_row(int d, double h) {
     stop.sign = upper ? -1.0 : 1.0;
     const double limit = upper ? range.upper_rad : range.lower_rad;
     const double penetration = -stop.sign * (q[d] - limit);
+    stop.penetration_rad = penetration;
+    largest_stop_penetration_ = std::max(largest_stop_penetration_, penetration);
+    if (settings_.rigid_stops) {
+        stop.rigid_relaxation_s = options_.rigid_stop_relaxation_s;
+        rows->add_stop(stop);
+        return;
+    }
     const double predicted = penetration + h * std::max(0.0, -stop.sign * qdot[d]);
     stop_probe_ = q;
     stop_probe_[d] = limit - stop.sign * std::max(predicted, 1e-9);
@@ -1028,6 +1037,13 @@ SimulationResult Trial::run() {
     result.settings["contact_resolution"] = settings_.contact_resolution;
     result.settings["single_point_contacts"] = settings_.single_point_contacts;
     result.settings["stop_rows"] = settings_.stop_rows;
+    result.settings["rigid_stops"] = settings_.rigid_stops;
+    result.settings["engine.rigid_stop_relaxation_s"] = options_.rigid_stop_relaxation_s;
+    // How far past its limit any DOF with a stop row was at the start of a
+    // (sub)step: the law lets a loaded DOF sink into its 2-degree ramp, a
+    // rigid stop only by what an unconverged solve leaves.
+    if (settings_.stop_rows || settings_.rigid_stops)
+        result.settings["engine.stop_rows_largest_penetration_deg"] = largest_stop_penetration_ * kDegPerRad;
     result.settings["rest.kinetic_energy_J"] = settings_.rest.kinetic_energy_J;
     result.settings["rest.hold_s"] = settings_.rest.hold_s;
     result.settings["rest.min_time_s"] = settings_.rest.min_time_s;

@@ -31,6 +31,13 @@ struct EngineOptions {
     // DOFs in a hard stop as solver rows too (BulletWorld joint rows); off,
     // they keep the per-DOF formula and the coupled solve of the stops.
     bool stops_in_solver_rows = false;
+    // SimulationSettings::rigid_stops: a DOF found past its limit (a solve
+    // left short of convergence, a posture given beyond the range) is led
+    // back at its penetration / this time, a physical time so that the
+    // correction does not depend on the step (removing it within one step
+    // is an elastic bounce whose size depends on where in the step the
+    // limit was crossed).
+    double rigid_stop_relaxation_s = 0.02;
     // The mass matrix M built every (sub)step (composite-rigid-body
     // algorithm, sim/multibody_mass_matrix.hpp): shared with the solver
     // that eliminates the joint rows, and factored on demand for the

@@ -186,6 +186,18 @@ struct SimulationSettings {
     // inverse inertia (docs/engine.md, "Stops as one-sided rows"). Off by
     // default: every figure of the repository was measured with the formula.
     bool stop_rows = false;
+    // Hard stops as rigid, inelastic limits at the ends of the range (rows
+    // of the contacts' solve, as stop_rows, which it implies): a DOF that
+    // reaches its limit loses its rate into the stop and sinks no further,
+    // instead of meeting the stop law's spring. The law's bounce lasts about
+    // 1 ms (10,000 N m/deg on a forearm's inertia), which no practical step
+    // resolves: every step above some 35 us absorbs a step-dependent share
+    // of it (measured: 45.3 J at 1/240 s, 28.3 J at 1/7680 s of the same
+    // tumble in the air by 0.5 s, no damping), and that share moved a
+    // 10 m/s shove's final pose by 0.88 m between h and h/2. Off by default: every figure of the
+    // repository was measured with the stop law (docs/engine.md, "Rigid
+    // stops").
+    bool rigid_stops = false;
     RestCriterion rest;
     // Energy growth beyond this (J, relative to the energy put in) flags the trial unstable.
     double energy_growth_tolerance_J = 5.0;

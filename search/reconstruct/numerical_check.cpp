@@ -9,27 +9,29 @@
 namespace fallrecon::reconstruct {
 
 std::vector<NumericalVariant> resolution_variants(double step_s, int iterations, double contact_resolution) {
-    std::vector<NumericalVariant> out = {{"half step", "simulation.step_s", 0.5 * step_s, {}},
-                                         {"twice the solver iterations", "simulation.solver_iterations", 2.0 * iterations, {}}};
+    std::vector<NumericalVariant> out = {{"half step", "simulation.step_s", 0.5 * step_s, {}, {}},
+                                         {"twice the solver iterations", "simulation.solver_iterations", 2.0 * iterations, {}, {}}};
+    if (contact_resolution > 0.0) out[0].also.emplace_back("simulation.contact_resolution", 0.5 * contact_resolution);
     if (contact_resolution > 0.0 && contact_resolution <= kResolvedContacts)
-        out.push_back({"contacts twice as finely resolved", "simulation.contact_resolution", 0.5 * contact_resolution, {}});
+        out.push_back({"contacts twice as finely resolved", "simulation.contact_resolution", 0.5 * contact_resolution, {}, {}});
     else
-        out.push_back({"resolved contacts", "simulation.contact_resolution", kResolvedContacts, {}});
+        out.push_back({"resolved contacts", "simulation.contact_resolution", kResolvedContacts, {}, {}});
     return out;
 }
 
 NumericalVariant contact_points_variant(bool single_point_contacts) {
-    if (single_point_contacts) return {"the manifold's contact points", "simulation.single_point_contacts", 0.0, {}};
-    return {"one contact point per pair", "simulation.single_point_contacts", 1.0, {}};
+    if (single_point_contacts) return {"the manifold's contact points", "simulation.single_point_contacts", 0.0, {}, {}};
+    return {"one contact point per pair", "simulation.single_point_contacts", 1.0, {}, {}};
 }
 
-NumericalVariant stop_model_variant(bool stop_rows) {
-    if (stop_rows) return {"the hard stops by the per-DOF formula", "simulation.stop_rows", 0.0, {}};
-    return {"the hard stops as solver rows", "simulation.stop_rows", 1.0, {}};
+NumericalVariant stop_model_variant(bool stop_rows, bool rigid_stops) {
+    if (rigid_stops && stop_rows) return {"the stop law as solver rows", "simulation.rigid_stops", 0.0, {}, {}};
+    if (rigid_stops) return {"the stop law by the per-DOF formula", "simulation.rigid_stops", 0.0, {}, {}};
+    return {"the hard stops as rigid limits", "simulation.rigid_stops", 1.0, {}, {}};
 }
 
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction) {
-    NumericalVariant v{"nudged unknowns", "unknowns", fraction, {}};
+    NumericalVariant v{"nudged unknowns", "unknowns", fraction, {}, {}};
     for (const Unknown& u : unknowns)
         if (u.max > u.min) v.nudges.push_back({u.path, fraction * (u.max - u.min), u.min, u.max});
     return v;
@@ -56,6 +58,7 @@ search::TrialPoint with_variant(const search::TrialPoint& point, const Numerical
     search::TrialPoint out = point;
     if (variant.nudges.empty()) {
         out.values.push_back(search::FactorValue{variant.path, variant.path, variant.value, -1, true});
+        for (const auto& [path, value] : variant.also) out.values.push_back(search::FactorValue{path, path, value, -1, true});
         return out;
     }
     for (search::FactorValue& value : out.values)

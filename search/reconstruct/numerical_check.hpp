@@ -15,6 +15,7 @@
 // one of them is decided by noise.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "search/reconstruct/reconstruction_spec.hpp"
@@ -36,6 +37,10 @@ struct NumericalVariant {
     std::string path;  // case path it sets, e.g. "simulation.step_s"; "unknowns" for a nudge
     double value = 0.0;  // the value it sets; for a nudge, the fraction of each range
     std::vector<UnknownNudge> nudges;  // non-empty: the variant moves the unknowns instead of setting `path`
+    // Further case values it sets with `path`: the half step of a case that
+    // sets a contact resolution halves that too (a loaded contact's substep
+    // is r / rate whatever the step, docs/engine.md "Session 13").
+    std::vector<std::pair<std::string, double>> also;
 };
 
 // Small enough to be no physical difference (1 nm on a 1 m range), large
@@ -50,7 +55,8 @@ struct NumericalCheck {
 
 // The variants of a case run at step `step_s` with `iterations` solver
 // iterations and contact resolution `contact_resolution` (0: the engine's
-// default rule): half the step, twice the iterations, and the contacts
+// default rule): half the step (and half the resolution, when set), twice
+// the iterations, and the contacts
 // resolved (to h * rate 0.05, or to half the case's own resolution when it
 // sets one), the finest resolution measured on the stairwell design, where
 // its final poses still move by a median 11.7 cm between (h, 0.05) and
@@ -66,13 +72,14 @@ constexpr double kResolvedContacts = 0.05;
 // point count decides is not the evidence's.
 NumericalVariant contact_points_variant(bool single_point_contacts);
 
-// The fit again with the other hard-stop model: the stops as one-sided rows
-// of the contacts' solve when the case keeps the per-DOF formula (the
-// default), the formula when it sets simulation.stop_rows. Under a contact
-// the formula's stop yields by an amount that depends on the step
-// (docs/engine.md section 3, "Stops as one-sided rows"), so a verdict that
-// the stop model decides is not the evidence's.
-NumericalVariant stop_model_variant(bool stop_rows);
+// The fit again with the other hard-stop model: the stops as rigid,
+// inelastic limits when the case keeps the stop law (by the per-DOF
+// formula, the default, or as rows with simulation.stop_rows), the law when
+// it sets simulation.rigid_stops. The law's bounce is far shorter than any
+// step, so how much of a fall's energy its stops take depends on the step
+// (docs/engine.md section 3, "Rigid stops"), and a verdict that the stop
+// model decides is not the evidence's.
+NumericalVariant stop_model_variant(bool stop_rows, bool rigid_stops);
 
 // Every unknown moved by `fraction` of its range (unknowns with min == max stay).
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);

@@ -57,6 +57,11 @@ json checks_json(const std::vector<NumericalCheck>& checks) {
             for (const UnknownNudge& n : c.variant.nudges) nudges[n.path] = n.offset;
             check["nudge_offsets"] = nudges;  // path -> offset (reversed where it would leave the range)
         }
+        if (!c.variant.also.empty()) {
+            json also = json::object();
+            for (const auto& [path, value] : c.variant.also) also[path] = value;
+            check["also_sets"] = also;  // path -> value, set together with `path`
+        }
         out.push_back(std::move(check));
     }
     return out;

@@ -40,6 +40,7 @@ TEST(CaseDefaults, MinimalCaseGetsTheDocumentedDefaults) {
     EXPECT_EQ(c.settings.self_collision, settings.self_collision);
     EXPECT_FALSE(c.settings.single_point_contacts);  // every figure so far is of the manifold's points
     EXPECT_FALSE(c.settings.stop_rows);  // ... and of the stops' per-DOF formula
+    EXPECT_FALSE(c.settings.rigid_stops);  // ... of the stop law
     EXPECT_EQ(c.settings.rest.kinetic_energy_J, settings.rest.kinetic_energy_J);
     EXPECT_EQ(c.settings.rest.hold_s, settings.rest.hold_s);
     EXPECT_EQ(c.settings.energy_growth_tolerance_J, settings.energy_growth_tolerance_J);

@@ -48,10 +48,12 @@ TEST(Overrides, VectorComponentAndWholeVector) {
 
 TEST(Overrides, BooleanIntegerAndString) {
     const Case c = load_case(stairwell(), {"simulation.self_collision=false", "simulation.solver_iterations=50", "name=renamed",
-                                           "simulation.single_point_contacts=true", "simulation.stop_rows=true"});
+                                           "simulation.single_point_contacts=true", "simulation.stop_rows=true",
+                                           "simulation.rigid_stops=true"});
     EXPECT_FALSE(c.settings.self_collision);
     EXPECT_TRUE(c.settings.single_point_contacts);
     EXPECT_TRUE(c.settings.stop_rows);
+    EXPECT_TRUE(c.settings.rigid_stops);
     EXPECT_EQ(c.settings.solver_iterations, 50);
     EXPECT_EQ(c.name, "renamed");
 }

@@ -116,7 +116,7 @@ TEST(Simulate, EnergyConservedInFlightWithoutDampingContactsLimits) {
 }
 
 TEST(Simulate, EnergyNeverIncreasesWithDampingContactsLimits) {
-    const SimulationResult r = test::tumbling_chain_drop(false);
+    const SimulationResult r = test::tumbling_chain_drop(test::StopModel::formula);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
     // Documented tolerance (docs/engine.md): 0.5 J.
     EXPECT_LT(test::largest_energy_growth(r), 0.5);
@@ -124,7 +124,7 @@ TEST(Simulate, EnergyNeverIncreasesWithDampingContactsLimits) {
 }
 
 TEST(Simulate, JointDrivenPastItsRangeOvershootsAtMostThreeDegrees) {
-    const SimulationResult r = test::pendulum_shoved_into_its_stop(false);
+    const SimulationResult r = test::pendulum_shoved_into_its_stop(test::StopModel::formula);
     ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
     const double worst = test::largest_pendulum_angle(r), upper = test::kShovedStopUpperDeg * kDeg;
     EXPECT_GT(worst, upper);  // it did reach the stop

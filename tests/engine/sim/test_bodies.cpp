@@ -189,13 +189,18 @@ int expect_same_contacts(const SimulationResult& a, const SimulationResult& b) {
     return between_segments;
 }
 
-SimulationResult pendulum_shoved_into_its_stop(bool stop_rows) {
+void use_stop_model(SimulationSettings& settings, StopModel model) {
+    settings.stop_rows = model == StopModel::rows;
+    settings.rigid_stops = model == StopModel::rigid;
+}
+
+SimulationResult pendulum_shoved_into_its_stop(StopModel model) {
     const BodyModel body = pendulum(20.0, 0.5, -30.0, kShovedStopUpperDeg, 40.0);
     SimulationSettings settings;
     settings.contacts = false;
     settings.max_time_s = 0.6;
     settings.sample_rate_hz = 1e4;  // every step
-    settings.stop_rows = stop_rows;
+    use_stop_model(settings, model);
     InitialConditions initial;
     initial.push.enabled = true;
     initial.push.kind = PushKind::impulse;
@@ -215,14 +220,14 @@ double largest_pendulum_angle(const SimulationResult& r) {
     return worst;
 }
 
-SimulationResult tumbling_chain_drop(bool stop_rows) {
+SimulationResult tumbling_chain_drop(StopModel model) {
     InitialConditions initial;
     initial.lift_m = 1.0;
     initial.angular_velocity_rad_s = Vec3(2.0, 4.0, 0.0);
     SimulationSettings settings;
     settings.max_time_s = 3.0;
     settings.sample_rate_hz = 1000.0;
-    settings.stop_rows = stop_rows;
+    use_stop_model(settings, model);
     return simulate(chain(), floor_scene(), initial, settings);
 }
 

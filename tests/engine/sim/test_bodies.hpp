@@ -33,18 +33,23 @@ Scene floor_scene(double stiffness = 2.0e5, double damping = 2.0e3);
 InitialConditions crouched_shove();
 Scene empty_scene(bool gravity = true);
 
+// The hard-stop models a case can choose (simulation.stop_rows,
+// simulation.rigid_stops), set on a trial's settings.
+enum class StopModel { formula, rows, rigid };
+void use_stop_model(SimulationSettings& settings, StopModel model);
+
 // The pendulum with a 40 kg upper link (so that the push bends the joint
 // rather than spinning the pair) and its lower link shoved at about
 // 30 rad/s into the joint's 30 deg upper limit, in the air, every step
 // sampled; and the largest joint angle over such a run (rad).
 constexpr double kShovedStopUpperDeg = 30.0;
-SimulationResult pendulum_shoved_into_its_stop(bool stop_rows);
+SimulationResult pendulum_shoved_into_its_stop(StopModel model);
 double largest_pendulum_angle(const SimulationResult& r);
 
 // The chain dropped 1 m onto the floor tumbling at (2, 4, 0) rad/s, 3 s
 // sampled at 1 kHz; and the largest growth over such a run of kinetic +
 // gravity + spring energy beyond the energy put in (J).
-SimulationResult tumbling_chain_drop(bool stop_rows);
+SimulationResult tumbling_chain_drop(StopModel model);
 double largest_energy_growth(const SimulationResult& r);
 
 // The largest distance between the two runs' final segment COMs (m).

@@ -205,27 +205,33 @@ TEST(ReconstructFake, ContactPointCheckSwitchesTheCasesContactPointModel) {
     EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.single_point_contacts");
 }
 
-// An engine whose answer moves when the hard stops are solver rows.
+// An engine whose answer moves when the hard stops are rigid limits.
 SimulationResult stop_model_sensitive_fall(const BodyModel& body, const Scene& scene, const InitialConditions& initial,
                                            const SimulationSettings& settings) {
     SimulationResult r = testing::fake_fall(body, scene, initial, settings);
-    if (settings.stop_rows)
+    if (settings.rigid_stops)
         for (SegmentState& s : r.final_segments) s.com_m.x() -= 0.3;
     return r;
 }
 
 TEST(ReconstructFake, StopModelCheckSwitchesTheCasesStopModel) {
-    const NumericalVariant to_rows = stop_model_variant(false);
-    EXPECT_EQ(to_rows.name, "the hard stops as solver rows");
-    EXPECT_EQ(to_rows.path, "simulation.stop_rows");
-    EXPECT_EQ(to_rows.value, 1.0);
-    const NumericalVariant to_formula = stop_model_variant(true);
-    EXPECT_EQ(to_formula.name, "the hard stops by the per-DOF formula");
+    for (const bool stop_rows : {false, true}) {
+        const NumericalVariant to_rigid = stop_model_variant(stop_rows, false);
+        EXPECT_EQ(to_rigid.name, "the hard stops as rigid limits");
+        EXPECT_EQ(to_rigid.path, "simulation.rigid_stops");
+        EXPECT_EQ(to_rigid.value, 1.0);
+    }
+    const NumericalVariant to_formula = stop_model_variant(false, true);
+    EXPECT_EQ(to_formula.name, "the stop law by the per-DOF formula");
     EXPECT_EQ(to_formula.value, 0.0);
+    const NumericalVariant to_rows = stop_model_variant(true, true);
+    EXPECT_EQ(to_rows.name, "the stop law as solver rows");
+    EXPECT_EQ(to_rows.value, 0.0);
+    EXPECT_EQ(case_value_from_number("simulation.rigid_stops", 1.0), nlohmann::json(true));
 
     // Every objective segment moved 0.3 m.
-    const nlohmann::json j = switch_check_record(to_rows, stop_model_sensitive_fall, 0.3);
-    EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.stop_rows");
+    const nlohmann::json j = switch_check_record(stop_model_variant(false, false), stop_model_sensitive_fall, 0.3);
+    EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.rigid_stops");
 }
 
 TEST(ReconstructFake, NudgeVariantMovesEveryVariedUnknownInsideItsRange) {
@@ -266,6 +272,15 @@ TEST(ReconstructFake, NudgeVariantMovesEveryVariedUnknownInsideItsRange) {
     const search::TrialPoint half = with_variant(point, resolution_variants(0.004, 20)[0]);
     ASSERT_EQ(half.values.size(), point.values.size() + 1);
     EXPECT_EQ(half.values.back().path, "simulation.step_s");
+    // A case that resolves its contacts halves the resolution with the step:
+    // a loaded contact's substep is r / rate, so h/2 at the same r would
+    // share it.
+    const search::TrialPoint both = with_variant(point, resolution_variants(0.004, 20, 0.05)[0]);
+    ASSERT_EQ(both.values.size(), point.values.size() + 2);
+    EXPECT_EQ(both.values[point.values.size()].path, "simulation.step_s");
+    EXPECT_DOUBLE_EQ(both.values[point.values.size()].value, 0.002);
+    EXPECT_EQ(both.values.back().path, "simulation.contact_resolution");
+    EXPECT_DOUBLE_EQ(both.values.back().value, 0.025);
 }
 
 // Like the engine on a multi-contact fall: the answer jumps by up to 0.4 m per
