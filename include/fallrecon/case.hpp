@@ -171,7 +171,8 @@ struct SimulationSettings {
     // A loaded contact's substep is then r / rate whatever the step, so a
     // step-halving check must halve r as well: so measured, 0.05 against
     // 0.025 leaves the stairwell design's final poses a median 11.7 cm apart
-    // (docs/engine.md, "Session 13"), at 4-9 times the cost.
+    // (docs/engine.md, "Session 13"), at 4-9 times the cost; with rigid
+    // stops, 0.025 against 0.0125 4.6 cm, at 17 times ("Session 14").
     double contact_resolution = 0.0;
     // One contact point per segment pair, the narrowphase's point of the
     // step, instead of Bullet's persistent manifold of up to four points of
