@@ -195,9 +195,9 @@ struct SimulationSettings {
     // resolves: every step above some 35 us absorbs a step-dependent share
     // of it (measured: 45.3 J at 1/240 s, 28.3 J at 1/7680 s of the same
     // tumble in the air by 0.5 s, no damping), and that share moved a
-    // 10 m/s shove's final pose by 0.88 m between h and h/2. Off by default: every figure of the
-    // repository was measured with the stop law (docs/engine.md, "Rigid
-    // stops").
+    // 10 m/s shove's final pose by 0.88 m between h and h/2. Off by
+    // default: every figure of the repository but those of session 14 was
+    // measured with the stop law (docs/engine.md, "Rigid stops").
     bool rigid_stops = false;
     RestCriterion rest;
     // Energy growth beyond this (J, relative to the energy put in) flags the trial unstable.

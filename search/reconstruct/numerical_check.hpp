@@ -56,11 +56,11 @@ struct NumericalCheck {
 // The variants of a case run at step `step_s` with `iterations` solver
 // iterations and contact resolution `contact_resolution` (0: the engine's
 // default rule): half the step (and half the resolution, when set), twice
-// the iterations, and the contacts
-// resolved (to h * rate 0.05, or to half the case's own resolution when it
-// sets one), the finest resolution measured on the stairwell design, where
-// its final poses still move by a median 11.7 cm between (h, 0.05) and
-// (h/2, 0.025) (docs/engine.md, "Session 13").
+// the iterations, and the contacts resolved (to h * rate 0.05, or to half
+// the case's own resolution when it sets one at most that). On the
+// stairwell design with the stop law the final poses still move by a
+// median 11.7 cm between (h, 0.05) and (h/2, 0.025) (docs/engine.md,
+// "Session 13"); with rigid stops by 7.4 cm ("Session 14").
 std::vector<NumericalVariant> resolution_variants(double step_s, int iterations, double contact_resolution = 0.0);
 constexpr double kResolvedContacts = 0.05;
 
