@@ -24,18 +24,12 @@ namespace {
 
 const std::string kStairwell = std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json";
 
-std::string exact(double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.17g", v);
-    return buffer;
-}
-
 // The first 0.3 s of a moderate shove (the feet leave the slab by 0.2 s).
 SimulationResult shove(double resolution, double step_s) {
     const Case c = load_case(kStairwell, {"initial.x=0.5", "initial.y=-0.05", "initial.heading_deg=90",
                                           "initial.push.speed=-5.05", "initial.angular_velocity_deg_s.2=0",
-                                          "simulation.max_time_s=0.3", "simulation.step_s=" + exact(step_s),
-                                          "simulation.contact_resolution=" + exact(resolution)});
+                                          "simulation.max_time_s=0.3", "simulation.step_s=" + test::exact(step_s),
+                                          "simulation.contact_resolution=" + test::exact(resolution)});
     return simulate(build_case_body(c), c.scene, c.initial, c.settings);
 }
 

@@ -51,10 +51,8 @@ TEST(StopRows, EnergyNeverIncreasesWithDampingContactsLimits) {
 // forward): the knees land at 0.74 s with the knee, hip and lumbar DOFs in
 // their stops, and the rigid thoracic spine is a 10,000 N m/deg spring.
 SimulationResult kneeling_fall(double step_s) {
-    char step[64];
-    std::snprintf(step, sizeof step, "simulation.step_s=%.17g", step_s);
     const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/validation/scenario3.json",
-                             {"simulation.stop_rows=true", step});
+                             {"simulation.stop_rows=true", "simulation.step_s=" + test::exact(step_s)});
     const CaseTrial trial = case_trial(c);  // with its effects (head skin, locked spine, prescribed kneeling)
     return simulate(trial.body, trial.scene, trial.initial, trial.settings);
 }
@@ -91,13 +89,11 @@ TEST(RigidStops, JointDrivenPastItsRangeStopsAtItsLimit) {
 // the loss moves away again (measured from 1/240 s down: 45.3, 47.1, 47.7,
 // 44.5, 38.7, 28.3 J; rigid: 44.8, 46.7, 47.2, 47.3, 47.2, 47.2 J).
 double energy_lost_by_a_tumble(const std::string& stops, double step_s) {
-    char step[64];
-    std::snprintf(step, sizeof step, "simulation.step_s=%.17g", step_s);
     const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json",
                              {"simulation.contacts=false", "simulation.joint_damping=false", "simulation.max_time_s=0.5",
                               "initial.push.whole_body=false", "initial.push.segment=right_lower_arm",
                               "initial.push.speed=-8", "initial.angular_velocity_deg_s.0=200",
-                              "initial.angular_velocity_deg_s.1=300", stops, step});
+                              "initial.angular_velocity_deg_s.1=300", stops, "simulation.step_s=" + test::exact(step_s)});
     const SimulationResult r = simulate(build_case_body(c), c.scene, c.initial, c.settings);
     EXPECT_NE(r.status, TrialStatus::unstable) << r.status_reason;
     auto total = [](const TrajectorySample& t) { return t.kinetic_J + t.potential_J + t.spring_J - t.input_J; };
@@ -134,13 +130,11 @@ TEST(RigidStops, EnergyNeverIncreasesWithDampingContactsLimits) {
 // without stops end 1 cm apart: the step sets how much the stops absorb at
 // the landing, not chaos.
 SimulationResult long_shove(const std::string& stops, double step_s, double contact_resolution) {
-    char step[64], resolution[64];
-    std::snprintf(step, sizeof step, "simulation.step_s=%.17g", step_s);
-    std::snprintf(resolution, sizeof resolution, "simulation.contact_resolution=%.17g", contact_resolution);
     const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json",
                              {"initial.x=0", "initial.y=-0.05", "initial.heading_deg=0", "initial.push.speed=-10",
-                              "initial.angular_velocity_deg_s.2=0", "simulation.single_point_contacts=true", stops, step,
-                              resolution});
+                              "initial.angular_velocity_deg_s.2=0", "simulation.single_point_contacts=true", stops,
+                              "simulation.step_s=" + test::exact(step_s),
+                              "simulation.contact_resolution=" + test::exact(contact_resolution)});
     const SimulationResult r = simulate(build_case_body(c), c.scene, c.initial, c.settings);
     EXPECT_EQ(r.status, TrialStatus::ok) << r.status_reason;
     return r;

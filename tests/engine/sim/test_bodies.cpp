@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <numbers>
 
 #include <Eigen/Geometry>
@@ -187,6 +188,12 @@ int expect_same_contacts(const SimulationResult& a, const SimulationResult& b) {
         if (std::find(names.begin(), names.end(), a.contacts[i].other) != names.end()) ++between_segments;
     }
     return between_segments;
+}
+
+std::string exact(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    return buffer;
 }
 
 void use_stop_model(SimulationSettings& settings, StopModel model) {

@@ -33,6 +33,9 @@ Scene floor_scene(double stiffness = 2.0e5, double damping = 2.0e3);
 InitialConditions crouched_shove();
 Scene empty_scene(bool gravity = true);
 
+// A number as a --set value that reads back to the same double.
+std::string exact(double v);
+
 // The hard-stop models a case can choose (simulation.stop_rows,
 // simulation.rigid_stops), set on a trial's settings.
 enum class StopModel { formula, rows, rigid };
