@@ -81,6 +81,7 @@ SchemaNode build_case_schema() {
                                {"single_point_contacts", boolean()},
                                {"stop_rows", boolean()},
                                {"rigid_stops", boolean()},
+                               {"integrator", string()},
                                {"rest", object({{"kinetic_energy_J", number()}, {"hold_s", number()}, {"min_time_s", number()}})},
                                {"energy_growth_tolerance_J", number()}})},
         {"effects", leaf(SchemaKind::raw_array)},

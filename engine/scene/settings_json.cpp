@@ -1,6 +1,14 @@
 // The simulation section: step, solver, time limit, sampling, switches, rest.
 #include "scene/case_sections.hpp"
 
+namespace fallrecon {
+
+std::string integrator_name(Integrator integrator) {
+    return integrator == Integrator::midpoint ? "midpoint" : "semi_implicit_euler";
+}
+
+}  // namespace fallrecon
+
 namespace fallrecon::scene_detail {
 
 SimulationSettings read_settings(const Located& s) {
@@ -23,6 +31,10 @@ SimulationSettings read_settings(const Located& s) {
     r.single_point_contacts = s.boolean_or("single_point_contacts", r.single_point_contacts);
     r.stop_rows = s.boolean_or("stop_rows", r.stop_rows);
     r.rigid_stops = s.boolean_or("rigid_stops", r.rigid_stops);
+    const std::string integrator = s.string_or("integrator", integrator_name(r.integrator));
+    if (integrator == "midpoint") r.integrator = Integrator::midpoint;
+    else if (integrator == "semi_implicit_euler") r.integrator = Integrator::semi_implicit_euler;
+    else s.child("integrator").fail("integrator \"semi_implicit_euler\" or \"midpoint\", got '" + integrator + "'");
     if (!(r.contact_resolution >= 0.0))
         s.child("contact_resolution").fail("a contact resolution (largest h * rate per substep) >= 0, 0 for the default rule");
     if (s.has("rest")) {
@@ -54,6 +66,7 @@ nlohmann::json settings_to_json(const SimulationSettings& s) {
             {"single_point_contacts", s.single_point_contacts},
             {"stop_rows", s.stop_rows},
             {"rigid_stops", s.rigid_stops},
+            {"integrator", integrator_name(s.integrator)},
             {"rest", {{"kinetic_energy_J", s.rest.kinetic_energy_J}, {"hold_s", s.rest.hold_s}, {"min_time_s", s.rest.min_time_s}}},
             {"energy_growth_tolerance_J", s.energy_growth_tolerance_J}};
 }

@@ -89,6 +89,19 @@ public:
 
     std::function<bool(double)> velocity_step;
     int velocity_steps_by_bullet = 0;
+    // Share of the step the position update at its end covers (1: Bullet's
+    // semi-implicit Euler; 1/2: the second half of a midpoint step, whose
+    // first half drift() took before the step).
+    double position_fraction = 1.0;
+
+    void drift(double dt) {
+        btMultiBody* body = getNumMultibodies() == 1 ? getMultiBody(0) : nullptr;
+        if (!body) return;
+        body->stepPositionsMultiDof(dt);
+        chain_.compute(*body);
+        chain_.set_collider_transforms(*body);
+        chain_.set_cached_link_transforms(*body);
+    }
 
     // Bullet's external-force pass runs forward kinematics, sorts the
     // constraints into islands, prepares the solver and then takes every
@@ -143,7 +156,8 @@ public:
 
     // Bullet's position step, with the link chain walked once (LinkChain)
     // and written into both the colliders and the links' cached transforms.
-    void integrateTransforms(btScalar h) override {
+    void integrateTransforms(btScalar step) override {
+        const btScalar h = step * position_fraction;
         btMultiBody* body = getNumMultibodies() == 1 ? getMultiBody(0) : nullptr;
         if (!shares_chain() || !body || asleep(*body)) {
             btMultiBodyDynamicsWorld::integrateTransforms(h);
@@ -554,6 +568,13 @@ int BulletWorld::joint_rows_unsolved() const { return impl_->solver.unsolved_ste
 int BulletWorld::stop_rows_unsolved() const { return impl_->solver.unsolved_stop_steps(); }
 
 void BulletWorld::step(double h) { impl_->world->stepSimulation(h, 0, h); }
+
+void BulletWorld::set_midpoint(bool on) {
+    impl_->world->position_fraction = on ? 0.5 : 1.0;
+    impl_->solver.set_position_fraction(on ? 0.5 : 1.0);
+}
+
+void BulletWorld::drift(double dt) { impl_->world->drift(dt); }
 
 void BulletWorld::set_velocity_step(std::function<bool(double)> step) { impl_->world->velocity_step = std::move(step); }
 

@@ -177,6 +177,11 @@ public:
     // the last step (null when not shared or before the first step; check
     // LinkChain::current before reading it).
     bool shares_link_chain() const;
+    // Midpoint steps: the positions advance half a step with the velocity
+    // at its start (drift) before the step's forces, contacts and solve,
+    // and the other half with the solved velocity.
+    void set_midpoint(bool on);
+    void drift(double dt);
     bool single_point_contacts() const;
     const LinkChain* link_chain() const;
     // The penetration rate (> 0 closing) of a contact point at the start of

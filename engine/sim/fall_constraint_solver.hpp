@@ -81,6 +81,10 @@ public:
     // fall_row_space_iterations.cpp) when every row is a contact row of the
     // body built here; otherwise Bullet's. Steps that used them.
     void set_row_space_iterations(bool on) { row_space_ = on; }
+    // The share of the step over which positions advance with the solved
+    // velocity (1/2 for midpoint steps): the contacts' and stops' implicit
+    // springs and speculative gaps see that much of the step.
+    void set_position_fraction(double f) { position_fraction_ = f; }
     int row_space_steps() const { return row_space_steps_; }
     // (Sub)steps whose hard-stop rows (ImplicitJointRows::stops) could not
     // be solved because the row-space iterations did not apply; 0 in every
@@ -149,6 +153,7 @@ private:
     std::vector<double> shift_, work_;
     bool direct_rows_ = true;
     bool row_space_ = true;
+    double position_fraction_ = 1.0;
     int row_space_steps_ = 0;
     // Row space: each row's half response y = L^-T J^T summed over its sides
     // and its non-zero entries (from half_begin_[r]), the coupling

@@ -174,8 +174,8 @@ void FallConstraintSolver::build_row(btMultiBodySolverConstraint& row, const btV
             if (flags & BT_CONTACT_FLAG_HAS_CONTACT_CFM) cfm = point.m_contactCFM;
             if (flags & BT_CONTACT_FLAG_HAS_CONTACT_ERP) erp = point.m_contactERP;
         } else if (flags & BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING) {
-            const double denominator =
-                std::max<double>(h * point.m_combinedContactStiffness1 + point.m_combinedContactDamping1, SIMD_EPSILON);
+            const double denominator = std::max<double>(
+                position_fraction_ * h * point.m_combinedContactStiffness1 + point.m_combinedContactDamping1, SIMD_EPSILON);
             cfm = 1.0 / denominator;
             erp = h * point.m_combinedContactStiffness1 / denominator;
         }
@@ -243,7 +243,7 @@ void FallConstraintSolver::build_row(btMultiBodySolverConstraint& row, const btV
     double positional_error = 0.0;
     double velocity_error = restitution - relative_velocity - velocity_shift;
     if (!friction && distance > 0)
-        velocity_error -= distance / h;  // speculative: may close the gap, not more
+        velocity_error -= distance / (position_fraction_ * h);  // speculative: may close the gap, not more
     else
         positional_error = -distance * erp / h;
     row.m_rhs = positional_error * row.m_jacDiagABInv + velocity_error * row.m_jacDiagABInv;

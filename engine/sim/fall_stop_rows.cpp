@@ -51,7 +51,7 @@ void FallConstraintSolver::build_stop_rows(const btContactSolverInfo& info) {
         for (int k = first; k < n; ++k) diagonal += half[k] * half[k];
         const bool rigid = stop.rigid_relaxation_s > 0.0;
         const double stiffness = std::max(stop.stiffness_Nm_per_rad, 1e-9);
-        const double cfm = rigid ? 0.0 : 1.0 / (h * h * stiffness);
+        const double cfm = rigid ? 0.0 : 1.0 / (position_fraction_ * h * h * stiffness);
         diagonal += cfm;
         btMultiBodySolverConstraint& row = stop_rows_.expandNonInitializing();
         row = btMultiBodySolverConstraint();
@@ -59,9 +59,9 @@ void FallConstraintSolver::build_stop_rows(const btContactSolverInfo& info) {
         // The rate out of the stop after the joint terms' shift.
         const double outward = stop.sign * (velocity[slot] + shift_[slot]);
         const double velocity_error = -outward;
-        double positional_error = stop.torque_Nm / (h * stiffness);
+        double positional_error = stop.torque_Nm / (position_fraction_ * h * stiffness);
         if (rigid)
-            positional_error = stop.penetration_rad < 0.0 ? stop.penetration_rad / h
+            positional_error = stop.penetration_rad < 0.0 ? stop.penetration_rad / (position_fraction_ * h)
                                                           : stop.penetration_rad / std::max(stop.rigid_relaxation_s, h);
         row.m_rhs = (positional_error + velocity_error) * row.m_jacDiagABInv;
         row.m_cfm = cfm * row.m_jacDiagABInv;

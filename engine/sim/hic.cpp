@@ -21,6 +21,13 @@ double head_injury_criterion(double start_s, const std::vector<double>& t_s, con
             const double dt = time[b] - time[a];
             if (dt <= 0.0) continue;
             const double mean = (integral[b] - integral[a]) / dt;
+            // pow is most of this loop's cost, and a resolved fall has ~100
+            // samples per 15 ms window. mean^2 sqrt(mean) is within a few
+            // ulp of pow(mean, 2.5), so a window it puts clearly below the
+            // best cannot be the best, and pow is taken only for the rest:
+            // the same value as taking it for every window.
+            const double estimate = dt * (mean * mean * std::sqrt(mean));
+            if (!(estimate >= best * (1.0 - 1e-12))) continue;
             best = std::max(best, dt * std::pow(mean, 2.5));
         }
     }

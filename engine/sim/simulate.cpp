@@ -71,6 +71,11 @@ public:
           world_(body, layout_, scene, settings, options.constants), mb_(world_.multibody()), state_(body, layout_),
           contacts_(body, scene) {
         n_dofs_ = layout_.dof_count();
+        // Bullet's RK4 option computes the whole step's position change
+        // itself, which a midpoint step's two halves cannot share.
+        if (midpoint_ && options.constants.use_rk4)
+            throw InputError("", "/settings/integrator", "semi_implicit_euler with the engine's RK4 option (midpoint steps are their own scheme)");
+        world_.set_midpoint(midpoint_);
         elastic_.resize(n_dofs_);
         theta_.resize(n_dofs_);
         q_lin_.resize(n_dofs_);
@@ -204,6 +209,7 @@ private:
     double last_peak_contact_force_ = 0.0;
     long steps_ = 0;
     long substeps_taken_ = 0;
+    const bool midpoint_ = settings_.integrator == Integrator::midpoint;
     double spring_ = 0.0;
     double input_ = 0.0;
     double largest_stop_penetration_ = 0.0;  // rad, over the stop rows of the trial
@@ -625,6 +631,15 @@ void Trial::apply_instant_push(std::size_t i) {
 }
 
 void Trial::do_step(double h) {
+    if (midpoint_) {
+        // The step's first half: positions drift with the velocity at its
+        // start; forces, contacts and the solve are taken at the midpoint.
+        q_before_ = state_.q();
+        elastic_before_ = elastic_;
+        world_.drift(0.5 * h);
+        state_.update(mb_, world_.link_chain());
+        update_elastic();
+    }
     // M^-1 serves the DOFs outside the solver rows (the hard stops) and the drives.
     ImplicitJointRows* rows = world_.joint_rows();
     // A prescribed motion's row is as stiff as a hard stop and couples whole
@@ -662,7 +677,7 @@ void Trial::do_step(double h) {
                           (laws_.beyond_range(d, q[d]) || laws_.beyond_range(d, q[d] + h * qdot[d]));
         stop_predicted_[d] = stop;
         // A stop row takes the stop; the curve keeps its trapezoidal step.
-        theta_[d] = stop && !stop_rows ? 1.0 : options_.spring_theta;
+        theta_[d] = stop && !stop_rows ? 1.0 : (midpoint_ ? 0.0 : options_.spring_theta);
         q_lin_[d] = q[d] + theta_[d] * h * qdot[d];
     }
     // Diagonal semi-implicit torque for the DOFs inside their range. The
@@ -776,8 +791,10 @@ void Trial::do_step(double h) {
         }
     }
 
-    q_before_ = state_.q();
-    elastic_before_ = elastic_;
+    if (!midpoint_) {
+        q_before_ = state_.q();
+        elastic_before_ = elastic_;
+    }
     for (std::size_t s = 0; s < motion_.size(); ++s) {
         const int i = static_cast<int>(s);
         const int index = state_.segment_index(i);
@@ -1038,6 +1055,7 @@ SimulationResult Trial::run() {
     result.settings["single_point_contacts"] = settings_.single_point_contacts;
     result.settings["stop_rows"] = settings_.stop_rows;
     result.settings["rigid_stops"] = settings_.rigid_stops;
+    result.settings_text["integrator"] = integrator_name(settings_.integrator);
     result.settings["engine.rigid_stop_relaxation_s"] = options_.rigid_stop_relaxation_s;
     // How far past its limit any DOF with a stop row was at the start of a
     // (sub)step: the law lets a loaded DOF sink into its 2-degree ramp, a

@@ -152,6 +152,20 @@ struct RestCriterion {
     double min_time_s = 1.5;
 };
 
+// How a (sub)step advances the positions (docs/engine.md, "Midpoint steps").
+//   semi_implicit_euler: Bullet's: velocity from the forces, contacts and
+//     solve at the step's start, then positions by the whole step with it;
+//   midpoint: positions drift half the step with the start velocity, the
+//     forces, contacts and solve are taken there, and the positions go the
+//     other half with the solved velocity (Moreau's midpoint scheme): exact
+//     in free fall, the position-dependent forces (gravity's torques, the
+//     passive curves, the contacts' springs) taken mid-step; still first
+//     order through the velocity-dependent ones, with smaller errors.
+enum class Integrator { semi_implicit_euler, midpoint };
+
+// "semi_implicit_euler" or "midpoint", as the case file spells it.
+std::string integrator_name(Integrator integrator);
+
 struct SimulationSettings {
     double step_s = 1.0 / 240.0;
     int solver_iterations = 20;
@@ -199,6 +213,9 @@ struct SimulationSettings {
     // default: every figure of the repository but those of session 14 was
     // measured with the stop law (docs/engine.md, "Rigid stops").
     bool rigid_stops = false;
+    // Off the default: every figure of the repository but those of session
+    // 15 was measured with semi-implicit Euler.
+    Integrator integrator = Integrator::semi_implicit_euler;
     RestCriterion rest;
     // Energy growth beyond this (J, relative to the energy put in) flags the trial unstable.
     double energy_growth_tolerance_J = 5.0;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "sim/hic.hpp"
 
@@ -19,6 +21,40 @@ TEST(Hic, SquarePulsesGiveTheClosedForm) {
     for (int i = 0; i < 100; ++i) a[i] = (i >= 20 && i < 60) ? 50.0 : 0.0;
     EXPECT_NEAR(head_injury_criterion(0.0, t, a), 0.015 * std::pow(50.0, 2.5), 1e-6);
     EXPECT_EQ(head_injury_criterion(0.0, {}, {}), 0.0);
+}
+
+// Every window's (t2 - t1) mean^2.5, the definition without shortcuts.
+double hic_by_every_window(double start_s, const std::vector<double>& t, const std::vector<double>& a, double window_s) {
+    std::vector<double> time{start_s}, integral{0.0};
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        integral.push_back(integral.back() + std::abs(a[i]) * (t[i] - time.back()));
+        time.push_back(t[i]);
+    }
+    double best = 0.0;
+    for (std::size_t i = 0; i < time.size(); ++i)
+        for (std::size_t j = i + 1; j < time.size() && time[j] - time[i] <= window_s + 1e-12; ++j) {
+            const double dt = time[j] - time[i];
+            if (dt > 0.0) best = std::max(best, dt * std::pow((integral[j] - integral[i]) / dt, 2.5));
+        }
+    return best;
+}
+
+TEST(Hic, SkippingWindowsClearlyBelowTheBestGivesTheSameNumberToTheBit) {
+    // Resolved impacts: 0.1 ms samples, pulses of every height on a noisy
+    // floor, and windows that tie to rounding (a flat top).
+    std::mt19937 random(20261222);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int series = 0; series < 40; ++series) {
+        std::vector<double> t, a;
+        const double peak = std::pow(10.0, 3.0 * unit(random));
+        const int width = 5 + static_cast<int>(300 * unit(random));
+        for (int i = 1; i <= 1500; ++i) {
+            t.push_back(i * 1e-4);
+            const bool in_pulse = i > 400 && i <= 400 + width;
+            a.push_back((series % 4 == 0 ? 0.0 : 0.5 * unit(random)) + (in_pulse ? (series % 3 == 0 ? peak : peak * unit(random)) : 0.0));
+        }
+        EXPECT_EQ(head_injury_criterion(0.0, t, a), hic_by_every_window(0.0, t, a, 0.015)) << "series " << series;
+    }
 }
 
 }  // namespace

@@ -227,13 +227,14 @@ double largest_pendulum_angle(const SimulationResult& r) {
     return worst;
 }
 
-SimulationResult tumbling_chain_drop(StopModel model) {
+SimulationResult tumbling_chain_drop(StopModel model, Integrator integrator) {
     InitialConditions initial;
     initial.lift_m = 1.0;
     initial.angular_velocity_rad_s = Vec3(2.0, 4.0, 0.0);
     SimulationSettings settings;
     settings.max_time_s = 3.0;
     settings.sample_rate_hz = 1000.0;
+    settings.integrator = integrator;
     use_stop_model(settings, model);
     return simulate(chain(), floor_scene(), initial, settings);
 }

@@ -52,7 +52,7 @@ double largest_pendulum_angle(const SimulationResult& r);
 // The chain dropped 1 m onto the floor tumbling at (2, 4, 0) rad/s, 3 s
 // sampled at 1 kHz; and the largest growth over such a run of kinetic +
 // gravity + spring energy beyond the energy put in (J).
-SimulationResult tumbling_chain_drop(StopModel model);
+SimulationResult tumbling_chain_drop(StopModel model, Integrator integrator = Integrator::semi_implicit_euler);
 double largest_energy_growth(const SimulationResult& r);
 
 // The largest distance between the two runs' final segment COMs (m).

@@ -1,0 +1,122 @@
+// Midpoint steps (simulation.integrator "midpoint", engine/sim/simulate.cpp
+// and bullet_world.cpp): the positions drift half a step with the start
+// velocity, the forces, contacts and solve are taken there, and the
+// positions go the other half with the solved velocity. What must hold:
+// free fall exact at any step (Euler falls half a step too far), the
+// invariants of issue 3 (energy kept in flight, never gained in a fall),
+// and a topple traced far closer to the fine-step motion than Euler's at
+// the same step, both schemes converging to the same motion.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "fallrecon/simulation.hpp"
+#include "scene/case_body.hpp"
+#include "scene/case_json.hpp"
+#include "test_bodies.hpp"
+
+namespace fallrecon {
+namespace {
+
+SimulationResult ball_falling_for_half_a_second(Integrator integrator) {
+    SimulationSettings settings;
+    settings.integrator = integrator;
+    settings.contacts = false;
+    settings.max_time_s = 0.5;
+    settings.rest.kinetic_energy_J = -1.0;
+    InitialConditions initial;
+    initial.lift_m = 5.0;
+    return simulate(test::single_ellipsoid(), test::empty_scene(true), initial, settings);
+}
+
+TEST(MidpointSteps, FreeFallIsExactWhereEulerFallsHalfAStepTooFar) {
+    const double g = 9.81, h = SimulationSettings().step_s;
+    double drop[2];
+    double t = 0.0;
+    for (const Integrator integrator : {Integrator::midpoint, Integrator::semi_implicit_euler}) {
+        const SimulationResult r = ball_falling_for_half_a_second(integrator);
+        ASSERT_EQ(r.status, TrialStatus::time_limit) << r.status_reason;
+        t = r.end_time_s;
+        drop[integrator == Integrator::midpoint ? 0 : 1] =
+            r.trajectory.front().segments.at(0).com_m.z() - r.final_segments.at(0).com_m.z();
+    }
+    const double exact = 0.5 * g * t * t;
+    std::printf("MEASURED free fall for %.4f s at 1/240 s: midpoint %.3e m from 1/2 g t^2, Euler %.4f m (1/2 g h t %.4f m)\n", t,
+                drop[0] - exact, drop[1] - exact, 0.5 * g * h * t);
+    EXPECT_NEAR(drop[0], exact, 1e-9);
+    EXPECT_NEAR(drop[1] - exact, 0.5 * g * h * t, 1e-3 * exact);
+}
+
+TEST(MidpointSteps, EnergyConservedInFlightWithoutDampingContactsLimits) {
+    InitialConditions initial;
+    initial.lift_m = 5.0;
+    initial.angular_velocity_rad_s = Vec3(3.0, 5.0, 1.0);
+    initial.posture_rad["neck"] = {0.3, -0.2, 0.4};
+    initial.posture_rad["shoulder"] = {1.0, 0.5};
+    SimulationSettings settings;
+    settings.integrator = Integrator::midpoint;
+    settings.step_s = 1.0 / 960.0;
+    settings.max_time_s = 2.0;
+    settings.contacts = false;
+    settings.joint_damping = false;
+    settings.joint_limits = false;
+    settings.rest.kinetic_energy_J = -1.0;
+    const SimulationResult r = simulate(test::chain(), test::empty_scene(true), initial, settings);
+    ASSERT_EQ(r.status, TrialStatus::time_limit) << r.status_reason;
+    EXPECT_EQ(r.settings_text.at("integrator"), "midpoint");
+    auto total = [](const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; };
+    const double e0 = total(r.trajectory.front());
+    double worst = 0.0;
+    for (const TrajectorySample& s : r.trajectory) worst = std::max(worst, std::abs(total(s) - e0));
+    std::printf("MEASURED chain tumbling 2 s in the air, midpoint steps of 1/960 s: largest energy change %.4f J of %.1f J\n",
+                worst, e0);
+    EXPECT_LT(worst, 0.005 * std::abs(e0));
+}
+
+TEST(MidpointSteps, EnergyNeverIncreasesWithDampingContactsLimits) {
+    for (const test::StopModel stops : {test::StopModel::formula, test::StopModel::rigid}) {
+        const SimulationResult r = test::tumbling_chain_drop(stops, Integrator::midpoint);
+        ASSERT_NE(r.status, TrialStatus::unstable) << r.status_reason;
+        const double growth = test::largest_energy_growth(r);
+        std::printf("MEASURED largest energy growth of the tumbling chain drop, midpoint steps, %s: %.3f J\n",
+                    stops == test::StopModel::rigid ? "rigid stops" : "the stop law", growth);
+        EXPECT_LT(growth, 0.5);  // the tolerance of the Euler test (docs/engine.md)
+        EXPECT_GT(r.trajectory.back().dissipated_J, 0.0);
+    }
+}
+
+// The stairwell's slow topple from the slab's edge (heading 90 deg, 0.1 m/s
+// shove): an inverted pendulum on its feet, which amplifies every step
+// error, then a fall down the opening. Its first second at h against the
+// same scheme at h/8: Euler's first-order error is the step dependence
+// that the convergence design measures (docs/engine.md, "Midpoint steps").
+SimulationResult slow_topple(const std::string& integrator, double step_s) {
+    const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json",
+                             {"initial.x=0", "initial.y=-0.05", "initial.heading_deg=90", "initial.push.speed=-0.1",
+                              "initial.angular_velocity_deg_s.2=0", "simulation.single_point_contacts=true",
+                              "simulation.rigid_stops=true", "simulation.max_time_s=1.0", "simulation.integrator=" + integrator,
+                              "simulation.step_s=" + test::exact(step_s)});
+    return simulate(build_case_body(c), c.scene, c.initial, c.settings);
+}
+
+TEST(MidpointSteps, ToppleIsTracedFarCloserThanByEulerAtTheSameStep) {
+    const double h = 1.0 / 240.0;
+    const SimulationResult midpoint = slow_topple("midpoint", h), midpoint_fine = slow_topple("midpoint", h / 8);
+    const SimulationResult euler = slow_topple("semi_implicit_euler", h), euler_fine = slow_topple("semi_implicit_euler", h / 8);
+    const double midpoint_error = test::largest_final_com_distance(midpoint, midpoint_fine);
+    const double euler_error = test::largest_final_com_distance(euler, euler_fine);
+    const double schemes_apart = test::largest_final_com_distance(midpoint_fine, euler_fine);
+    std::printf("MEASURED slow topple at 1 s, largest segment COM distance from the same scheme at h/8: midpoint %.1f mm, "
+                "Euler %.1f mm; the two at h/8 %.1f mm apart\n",
+                midpoint_error * 1e3, euler_error * 1e3, schemes_apart * 1e3);
+    EXPECT_LT(schemes_apart, 0.03);  // the same motion
+    EXPECT_GT(euler_error, 0.1);     // the case that tells the schemes apart
+    EXPECT_LT(midpoint_error, euler_error / 3.0);
+}
+
+}  // namespace
+}  // namespace fallrecon
