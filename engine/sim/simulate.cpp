@@ -676,7 +676,11 @@ void Trial::do_step(double h) {
         const bool stop = settings_.joint_limits &&
                           (laws_.beyond_range(d, q[d]) || laws_.beyond_range(d, q[d] + h * qdot[d]));
         stop_predicted_[d] = stop;
-        // A stop row takes the stop; the curve keeps its trapezoidal step.
+        // A stop row takes the stop; the curve keeps its trapezoidal step,
+        // or, in a midpoint step, is taken at the midpoint itself (where
+        // the drift has put q): θ > 0 would move the force off the middle
+        // (measured worse, docs/engine.md §11). It is then explicit in its
+        // stiffness, stable while h sqrt(k / I) < 2 for the stiffest curve.
         theta_[d] = stop && !stop_rows ? 1.0 : (midpoint_ ? 0.0 : options_.spring_theta);
         q_lin_[d] = q[d] + theta_[d] * h * qdot[d];
     }
