@@ -41,6 +41,7 @@ int run_reconstruct(const ReconstructOptions& options) {
                                                  prepared.c.settings.contact_resolution);
     run.numerical_variants.push_back(contact_points_variant(prepared.c.settings.single_point_contacts));
     run.numerical_variants.push_back(stop_model_variant(prepared.c.settings.stop_rows, prepared.c.settings.rigid_stops));
+    run.numerical_variants.push_back(integrator_variant(prepared.c.settings.integrator));
     for (NumericalVariant& nudge : nudge_variants(prepared.spec.unknowns, kDefaultNudges))
         run.numerical_variants.push_back(std::move(nudge));
     install_interrupt_handler();

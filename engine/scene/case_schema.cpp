@@ -1,21 +1,28 @@
 #include "scene/case_schema.hpp"
 
 #include <cmath>
+#include <utility>
 
+#include "fallrecon/case.hpp"
 #include "fallrecon/error.hpp"
 #include "scene/json_location.hpp"
 
 namespace fallrecon::scene_detail {
 namespace {
 
-SchemaNode leaf(SchemaKind kind) { return SchemaNode{kind, {}, {}}; }
+SchemaNode leaf(SchemaKind kind) { return SchemaNode{kind, {}, {}, {}}; }
 SchemaNode number() { return leaf(SchemaKind::number); }
 SchemaNode integer() { return leaf(SchemaKind::integer); }
 SchemaNode boolean() { return leaf(SchemaKind::boolean); }
 SchemaNode string() { return leaf(SchemaKind::string); }
+SchemaNode one_of(std::vector<std::string> names) {
+    SchemaNode node = leaf(SchemaKind::string);
+    node.choices = std::move(names);
+    return node;
+}
 SchemaNode vec3() { return leaf(SchemaKind::vec3); }
-SchemaNode object(std::vector<SchemaField> fields) { return SchemaNode{SchemaKind::object, std::move(fields), {}}; }
-SchemaNode array_of(SchemaNode element) { return SchemaNode{SchemaKind::array, {}, {std::move(element)}}; }
+SchemaNode object(std::vector<SchemaField> fields) { return SchemaNode{SchemaKind::object, std::move(fields), {}, {}}; }
+SchemaNode array_of(SchemaNode element) { return SchemaNode{SchemaKind::array, {}, {std::move(element)}, {}}; }
 
 SchemaNode material() {
     return object({{"friction", number()},
@@ -81,7 +88,7 @@ SchemaNode build_case_schema() {
                                {"single_point_contacts", boolean()},
                                {"stop_rows", boolean()},
                                {"rigid_stops", boolean()},
-                               {"integrator", string()},
+                               {"integrator", one_of({integrator_name(Integrator::semi_implicit_euler), integrator_name(Integrator::midpoint)})},
                                {"rest", object({{"kinetic_energy_J", number()}, {"hold_s", number()}, {"min_time_s", number()}})},
                                {"energy_growth_tolerance_J", number()}})},
         {"effects", leaf(SchemaKind::raw_array)},

@@ -31,6 +31,9 @@ struct SchemaNode {
     SchemaKind kind = SchemaKind::number;
     std::vector<SchemaField> fields;
     std::vector<SchemaNode> element;
+    // A string with a closed set of names (simulation.integrator), in the
+    // order of their enum: a search's number k stands for the k-th name.
+    std::vector<std::string> choices;
 };
 
 struct SchemaField {

@@ -1,5 +1,7 @@
 #include "scene/overrides.hpp"
 
+#include <cmath>
+
 #include "fallrecon/error.hpp"
 #include "scene/case_schema.hpp"
 #include "scene/json_location.hpp"
@@ -155,6 +157,8 @@ nlohmann::json case_value_from_number(const std::string& dotted_path, double val
         if (node == nullptr) return value;
     }
     if (node->kind == scene_detail::SchemaKind::boolean) return value != 0.0;
+    if (!node->choices.empty() && value >= 0.0 && value < static_cast<double>(node->choices.size()) && value == std::floor(value))
+        return node->choices[static_cast<std::size_t>(value)];
     return value;
 }
 

@@ -37,7 +37,9 @@ std::string set_case_value(nlohmann::json& case_json, const std::string& dotted_
 
 // A search's factor values are numbers; at a path where the case schema
 // holds a boolean (simulation.single_point_contacts) a number stands for
-// false (0) or true (any other value). Returns the JSON to set there.
+// false (0) or true (any other value), and where it holds one of a closed
+// set of names (simulation.integrator) the number k stands for the k-th
+// name (the enum's order). Returns the JSON to set there.
 nlohmann::json case_value_from_number(const std::string& dotted_path, double value);
 
 struct AppliedOverride {

@@ -107,7 +107,8 @@ static void numerical_checks_table(HtmlPage& page, const json& best) {
                                      exact(c.value("value", 0.0))}
                         : as_set.is_boolean() ? Cell{as_set.get<bool>() ? "true" : "false", "check_value:" + variant,
                                                       exact(c.value("value", 0.0))}
-                                              : number_cell(c.value("value", 0.0), 6, "check_value:" + variant),
+                        : as_set.is_string() ? Cell{as_set.get<std::string>(), "check_value:" + variant, exact(c.value("value", 0.0))}
+                                             : number_cell(c.value("value", 0.0), 6, "check_value:" + variant),
                         valid ? number_cell(c["objective_m"].get<double>(), 4, "check_objective:" + variant)
                               : text_cell(c.value("status", std::string("not run"))),
                         valid ? number_cell(c["change_m"].get<double>(), 4, "check_change:" + variant) : text_cell("-")});
@@ -115,8 +116,9 @@ static void numerical_checks_table(HtmlPage& page, const json& best) {
     page.paragraph("The same initial conditions simulated again with half the step, with twice the solver "
                    "iterations, with every contact resolved in time (the setting at which the stairwell "
                    "design converges in the step), with the other contact-point model (one point per touching "
-                   "pair, or the up to four points Bullet keeps, each with the pair's whole stiffness), and "
-                   "with every unknown moved by a part in a billion of its "
+                   "pair, or the up to four points Bullet keeps, each with the pair's whole stiffness), with "
+                   "the other hard-stop model (rigid limits, or the published stop law), with the other "
+                   "integrator (midpoint steps, or Bullet's semi-implicit Euler), and with every unknown moved by a part in a billion of its "
                    "range, far below anything the evidence could resolve. A change comparable to the tolerance means the fit "
                    "depends on the numerical resolution or is decided by the fall's own sensitivity, not only "
                    "on the evidence (docs/engine.md, convergence).", "note");

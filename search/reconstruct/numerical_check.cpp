@@ -30,6 +30,12 @@ NumericalVariant stop_model_variant(bool stop_rows, bool rigid_stops) {
     return {"the hard stops as rigid limits", "simulation.rigid_stops", 1.0, {}, {}};
 }
 
+NumericalVariant integrator_variant(Integrator integrator) {
+    if (integrator == Integrator::midpoint)
+        return {"semi-implicit Euler steps", "simulation.integrator", static_cast<double>(Integrator::semi_implicit_euler), {}, {}};
+    return {"midpoint steps", "simulation.integrator", static_cast<double>(Integrator::midpoint), {}, {}};
+}
+
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction) {
     NumericalVariant v{"nudged unknowns", "unknowns", fraction, {}, {}};
     for (const Unknown& u : unknowns)

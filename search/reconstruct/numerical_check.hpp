@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "fallrecon/case.hpp"
 #include "search/reconstruct/reconstruction_spec.hpp"
 #include "search/trial_outcome.hpp"
 
@@ -80,6 +81,15 @@ NumericalVariant contact_points_variant(bool single_point_contacts);
 // (docs/engine.md section 3, "Rigid stops"), and a verdict that the stop
 // model decides is not the evidence's.
 NumericalVariant stop_model_variant(bool stop_rows, bool rigid_stops);
+
+// The fit again with the other integrator: midpoint steps when the case
+// keeps Bullet's semi-implicit Euler (the default), Euler when it sets
+// simulation.integrator "midpoint". Both are first order, with error
+// constants 2 to 15 times apart on the stairwell's falls (docs/engine.md
+// section 11), so a verdict that the integrator decides is not the
+// evidence's. The value is the integrator's index in its enum (the case
+// schema's closed set of names).
+NumericalVariant integrator_variant(Integrator integrator);
 
 // Every unknown moved by `fraction` of its range (unknowns with min == max stay).
 NumericalVariant nudge_variant(const std::vector<Unknown>& unknowns, double fraction = kNudgeFraction);

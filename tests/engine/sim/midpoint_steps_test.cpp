@@ -52,29 +52,33 @@ TEST(MidpointSteps, FreeFallIsExactWhereEulerFallsHalfAStepTooFar) {
 }
 
 TEST(MidpointSteps, EnergyConservedInFlightWithoutDampingContactsLimits) {
-    InitialConditions initial;
-    initial.lift_m = 5.0;
-    initial.angular_velocity_rad_s = Vec3(3.0, 5.0, 1.0);
-    initial.posture_rad["neck"] = {0.3, -0.2, 0.4};
-    initial.posture_rad["shoulder"] = {1.0, 0.5};
-    SimulationSettings settings;
-    settings.integrator = Integrator::midpoint;
-    settings.step_s = 1.0 / 960.0;
-    settings.max_time_s = 2.0;
-    settings.contacts = false;
-    settings.joint_damping = false;
-    settings.joint_limits = false;
-    settings.rest.kinetic_energy_J = -1.0;
-    const SimulationResult r = simulate(test::chain(), test::empty_scene(true), initial, settings);
+    const SimulationResult r = test::chain_tumbling_in_the_air(true, Integrator::midpoint);
     ASSERT_EQ(r.status, TrialStatus::time_limit) << r.status_reason;
     EXPECT_EQ(r.settings_text.at("integrator"), "midpoint");
-    auto total = [](const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; };
-    const double e0 = total(r.trajectory.front());
-    double worst = 0.0;
-    for (const TrajectorySample& s : r.trajectory) worst = std::max(worst, std::abs(total(s) - e0));
+    const TrajectorySample& start = r.trajectory.front();
+    const double e0 = start.kinetic_J + start.potential_J + start.spring_J;
+    const double worst = test::largest_energy_change(r);
     std::printf("MEASURED chain tumbling 2 s in the air, midpoint steps of 1/960 s: largest energy change %.4f J of %.1f J\n",
                 worst, e0);
     EXPECT_LT(worst, 0.005 * std::abs(e0));
+    // Without gravity only the internal energy (rotation and springs) is
+    // left, and the midpoint keeps it worse than Euler: the velocity
+    // products are taken at the start velocity but the midpoint's
+    // positions (measured at 1/960 s: 2.37 J against Euler's 0.89 J of
+    // 37.7 J). The error is the scheme's first-order one, halving with the
+    // step.
+    double change[2];
+    for (int k = 0; k < 2; ++k) {
+        const SimulationResult g0 = test::chain_tumbling_in_the_air(false, Integrator::midpoint, {}, 1.0 / (960.0 * (k + 1)));
+        ASSERT_EQ(g0.status, TrialStatus::time_limit) << g0.status_reason;
+        change[k] = test::largest_energy_change(g0);
+    }
+    const double euler = test::largest_energy_change(test::chain_tumbling_in_the_air(false));
+    std::printf("MEASURED the same without gravity: largest change %.4f J at 1/960 s, %.4f J at 1/1920 s (Euler %.4f J at "
+                "1/960 s)\n",
+                change[0], change[1], euler);
+    EXPECT_LT(change[1], 0.6 * change[0]);
+    EXPECT_GT(change[0], euler);  // what the docs say of it
 }
 
 TEST(MidpointSteps, EnergyNeverIncreasesWithDampingContactsLimits) {

@@ -80,25 +80,9 @@ TEST(Simulate, PushImpulseChangesComVelocityByJOverM) {
 // is 1/960 s, since Bullet's semi-implicit Euler loses 1/2 m g^2 h per step
 // against gravity and drifts with the gyroscopic terms (docs/engine.md).
 TEST(Simulate, EnergyConservedInFlightWithoutDampingContactsLimits) {
-    const BodyModel body = test::chain();
-    InitialConditions initial;
-    initial.lift_m = 5.0;
-    initial.angular_velocity_rad_s = Vec3(3.0, 5.0, 1.0);
-    initial.posture_rad["neck"] = {0.3, -0.2, 0.4};
-    initial.posture_rad["shoulder"] = {1.0, 0.5};
-    SimulationSettings settings;
-    settings.step_s = 1.0 / 960.0;
-    settings.max_time_s = 2.0;
-    settings.contacts = false;
-    settings.joint_damping = false;
-    settings.joint_limits = false;
-    settings.rest.kinetic_energy_J = -1.0;
-    const SimulationResult r = simulate(body, test::empty_scene(true), initial, settings);
+    const SimulationResult r = test::chain_tumbling_in_the_air(true);
     ASSERT_EQ(r.status, TrialStatus::time_limit) << r.status_reason;
-    const double e0 = total_energy(r.trajectory.front());
-    double worst = 0.0;
-    for (const auto& s : r.trajectory) worst = std::max(worst, std::abs(total_energy(s) - e0));
-    EXPECT_LT(worst, 0.005 * std::abs(e0));
+    EXPECT_LT(test::largest_energy_change(r), 0.005 * std::abs(total_energy(r.trajectory.front())));
 
     // Without gravity only the internal energy (rotation + springs) is
     // left: Bullet's Euler integrator keeps it within a few per cent at
@@ -106,12 +90,10 @@ TEST(Simulate, EnergyConservedInFlightWithoutDampingContactsLimits) {
     for (bool rk4 : {false, true}) {
         EngineOptions options;
         options.constants.use_rk4 = rk4;
-        const SimulationResult g0 = simulate(body, test::empty_scene(false), initial, settings, options);
+        const SimulationResult g0 = test::chain_tumbling_in_the_air(false, Integrator::semi_implicit_euler, options);
         ASSERT_EQ(g0.status, TrialStatus::time_limit) << g0.status_reason;
-        const double internal = total_energy(g0.trajectory.front());
-        double drift = 0.0;
-        for (const auto& s : g0.trajectory) drift = std::max(drift, std::abs(total_energy(s) - internal));
-        EXPECT_LT(drift, (rk4 ? 0.005 : 0.03) * internal) << (rk4 ? "rk4" : "euler");
+        EXPECT_LT(test::largest_energy_change(g0), (rk4 ? 0.005 : 0.03) * total_energy(g0.trajectory.front()))
+            << (rk4 ? "rk4" : "euler");
     }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 
@@ -237,6 +238,31 @@ SimulationResult tumbling_chain_drop(StopModel model, Integrator integrator) {
     settings.integrator = integrator;
     use_stop_model(settings, model);
     return simulate(chain(), floor_scene(), initial, settings);
+}
+
+SimulationResult chain_tumbling_in_the_air(bool gravity, Integrator integrator, const EngineOptions& options, double step_s) {
+    InitialConditions initial;
+    initial.lift_m = 5.0;
+    initial.angular_velocity_rad_s = Vec3(3.0, 5.0, 1.0);
+    initial.posture_rad["neck"] = {0.3, -0.2, 0.4};
+    initial.posture_rad["shoulder"] = {1.0, 0.5};
+    SimulationSettings settings;
+    settings.integrator = integrator;
+    settings.step_s = step_s;
+    settings.max_time_s = 2.0;
+    settings.contacts = false;
+    settings.joint_damping = false;
+    settings.joint_limits = false;
+    settings.rest.kinetic_energy_J = -1.0;
+    return simulate(chain(), empty_scene(gravity), initial, settings, options);
+}
+
+double largest_energy_change(const SimulationResult& r) {
+    auto total = [](const TrajectorySample& s) { return s.kinetic_J + s.potential_J + s.spring_J; };
+    const double e0 = total(r.trajectory.front());
+    double worst = 0.0;
+    for (const TrajectorySample& s : r.trajectory) worst = std::max(worst, std::abs(total(s) - e0));
+    return worst;
 }
 
 double largest_energy_growth(const SimulationResult& r) {

@@ -55,6 +55,14 @@ double largest_pendulum_angle(const SimulationResult& r);
 SimulationResult tumbling_chain_drop(StopModel model, Integrator integrator = Integrator::semi_implicit_euler);
 double largest_energy_growth(const SimulationResult& r);
 
+// The chain tumbling 2 s in the air from 5 m at (3, 5, 1) rad/s, neck and
+// shoulder bent, at 1/960 s unless told, with no contacts, damping or joint limits and
+// no rest: its mechanical energy should stay what it was. And the largest
+// change of kinetic + gravity + spring energy over a run from its first
+// sample (J).
+SimulationResult chain_tumbling_in_the_air(bool gravity, Integrator integrator = Integrator::semi_implicit_euler,
+                                           const EngineOptions& options = {}, double step_s = 1.0 / 960.0);
+double largest_energy_change(const SimulationResult& r);
 // The largest distance between the two runs' final segment COMs (m).
 double largest_final_com_distance(const SimulationResult& a, const SimulationResult& b);
 

@@ -99,19 +99,21 @@ TEST(Report, StairwellReconstructionReportEqualsReconstructionJson) {
     }
     // The best fit simulated again at half the step, twice the iterations,
     // with resolved contacts, with one contact point per pair, with the
-    // hard stops as rigid limits and with its unknowns nudged, as
-    // reconstruct measured it.
-    ASSERT_EQ(r["best"]["numerical_checks"].size(), 9u);
+    // hard stops as rigid limits, with midpoint steps and with its unknowns
+    // nudged, as reconstruct measured it.
+    ASSERT_EQ(r["best"]["numerical_checks"].size(), 10u);
     EXPECT_EQ(r["best"]["numerical_checks"][2]["variant"], "resolved contacts");
     EXPECT_EQ(r["best"]["numerical_checks"][3]["variant"], "one contact point per pair");
     EXPECT_EQ(r["best"]["numerical_checks"][4]["variant"], "the hard stops as rigid limits");
-    EXPECT_EQ(r["best"]["numerical_checks"][5]["variant"], "nudged unknowns 1");
-    EXPECT_EQ(r["best"]["numerical_checks"][8]["variant"], "nudged unknowns 4");
+    EXPECT_EQ(r["best"]["numerical_checks"][5]["variant"], "midpoint steps");
+    EXPECT_EQ(r["best"]["numerical_checks"][6]["variant"], "nudged unknowns 1");
+    EXPECT_EQ(r["best"]["numerical_checks"][9]["variant"], "nudged unknowns 4");
     // The switch reads as a switch.
     EXPECT_NE(html.find("data-name=\"check_value:one contact point per pair\" data-value=\"1.0\">true</td>"),
               std::string::npos);
     EXPECT_NE(html.find("data-name=\"check_value:the hard stops as rigid limits\" data-value=\"1.0\">true</td>"),
               std::string::npos);
+    EXPECT_NE(html.find("data-name=\"check_value:midpoint steps\" data-value=\"1.0\">midpoint</td>"), std::string::npos);
     for (const json& c : r["best"]["numerical_checks"]) {
         const std::string variant = c["variant"].get<std::string>();
         EXPECT_EQ(value_of(html, "check_value:" + variant), c["value"].get<double>());

@@ -234,6 +234,34 @@ TEST(ReconstructFake, StopModelCheckSwitchesTheCasesStopModel) {
     EXPECT_EQ(j["best"]["numerical_checks"][0]["path"], "simulation.rigid_stops");
 }
 
+// An engine whose answer moves with midpoint steps.
+SimulationResult integrator_sensitive_fall(const BodyModel& body, const Scene& scene, const InitialConditions& initial,
+                                           const SimulationSettings& settings) {
+    SimulationResult r = testing::fake_fall(body, scene, initial, settings);
+    if (settings.integrator == Integrator::midpoint)
+        for (SegmentState& s : r.final_segments) s.com_m.y() -= 0.2;
+    return r;
+}
+
+// The integrator is a name in the case, the search's values are numbers:
+// the check's number is the name's index, and the case gets the name.
+TEST(ReconstructFake, IntegratorCheckSwitchesTheCasesIntegrator) {
+    const NumericalVariant to_midpoint = integrator_variant(Integrator::semi_implicit_euler);
+    EXPECT_EQ(to_midpoint.name, "midpoint steps");
+    EXPECT_EQ(to_midpoint.path, "simulation.integrator");
+    EXPECT_EQ(case_value_from_number(to_midpoint.path, to_midpoint.value), nlohmann::json("midpoint"));
+    const NumericalVariant to_euler = integrator_variant(Integrator::midpoint);
+    EXPECT_EQ(to_euler.name, "semi-implicit Euler steps");
+    EXPECT_EQ(case_value_from_number(to_euler.path, to_euler.value), nlohmann::json("semi_implicit_euler"));
+    // A number that names nothing stays a number (and the case rejects it).
+    EXPECT_EQ(case_value_from_number("simulation.integrator", 2.0), nlohmann::json(2.0));
+    EXPECT_EQ(case_value_from_number("simulation.integrator", 0.5), nlohmann::json(0.5));
+
+    // Every objective segment moved 0.2 m sideways.
+    const nlohmann::json j = switch_check_record(to_midpoint, integrator_sensitive_fall, 0.2);
+    EXPECT_EQ(j["best"]["numerical_checks"][0]["variant"], "midpoint steps");
+}
+
 TEST(ReconstructFake, NudgeVariantMovesEveryVariedUnknownInsideItsRange) {
     const PreparedCase p = testing::prepared(testing::truth_case());
     std::vector<Unknown> unknowns = p.spec.unknowns;
