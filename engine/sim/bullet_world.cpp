@@ -98,9 +98,7 @@ public:
         btMultiBody* body = getNumMultibodies() == 1 ? getMultiBody(0) : nullptr;
         if (!body) return;
         body->stepPositionsMultiDof(dt);
-        chain_.compute(*body);
-        chain_.set_collider_transforms(*body);
-        chain_.set_cached_link_transforms(*body);
+        write_link_poses(*body);
     }
 
     // Bullet's external-force pass runs forward kinematics, sorts the
@@ -173,10 +171,16 @@ public:
             body->stepPositionsMultiDof(1, 0, delta);
             body->setPosUpdated(false);
         }
-        chain_.compute(*body);
-        chain_.set_collider_transforms(*body);
-        chain_.set_cached_link_transforms(*body);
+        write_link_poses(*body);
         body->substractSplitV();
+    }
+
+    // The link chain walked once and written into both the colliders and
+    // the links' cached transforms.
+    void write_link_poses(btMultiBody& body) {
+        chain_.compute(body);
+        chain_.set_collider_transforms(body);
+        chain_.set_cached_link_transforms(body);
     }
 
     // The chain at the last step's end (empty before the first step).

@@ -638,7 +638,6 @@ void Trial::do_step(double h) {
         elastic_before_ = elastic_;
         world_.drift(0.5 * h);
         state_.update(mb_, world_.link_chain());
-        update_elastic();
     }
     // M^-1 serves the DOFs outside the solver rows (the hard stops) and the drives.
     ImplicitJointRows* rows = world_.joint_rows();
