@@ -126,6 +126,7 @@ private:
     void do_step(double h);
     bool engine_velocity_step_allowed();
     bool velocity_step(double h);
+    void predict_midpoint_velocity(double h);
     void apply_instant_push(std::size_t i);
     bool instant_push(std::size_t i) const {
         return pushes_[i].kind == PushKind::velocity_change || pushes_[i].duration_s <= 0.0;
@@ -186,6 +187,11 @@ private:
     SpdFactor mass_factor_;
     MultibodyBiasForces bias_;
     Eigen::VectorXd bias_rhs_;
+    // Midpoint steps: the generalised velocity at the last (sub)step's start
+    // and that step's length (none yet, or a push in between: empty), and
+    // the velocity predicted for this step's middle (empty: the start's).
+    std::vector<btScalar> previous_velocity_, midpoint_velocity_;
+    double previous_step_s_ = 0.0;
     std::vector<double> acceleration_;
     bool dense_ = false;          // this (sub)step's M is built (else Bullet's refreshed solves)
     bool mass_factored_ = false;  // ... and factored
@@ -365,11 +371,39 @@ bool Trial::engine_velocity_step_allowed() {
 // u += h M^-1 (Q - C) at the state Bullet's step starts from (positions as
 // in do_step, which built M; forces as accumulated). False: M could not be
 // factored, Bullet takes the step.
+// The Coriolis, centrifugal and gyroscopic terms of a midpoint step are
+// taken at u + ½ h du/dt, du/dt from the last (sub)step's velocity change
+// (contacts and stops included): at the start velocity they left the step
+// first order in flight (docs/engine.md §11). Only the velocity step reads
+// the prediction; the solve starts from u itself.
+void Trial::predict_midpoint_velocity(double h) {
+    const int n = 6 + n_dofs_;
+    const btScalar* u = mb_.getVelocityVector();
+    midpoint_velocity_.clear();
+    if (static_cast<int>(previous_velocity_.size()) == n && previous_step_s_ > 0.0) {
+        const double share = 0.5 * h / previous_step_s_;
+        midpoint_velocity_.resize(n);
+        for (int k = 0; k < n; ++k) midpoint_velocity_[k] = u[k] + share * (u[k] - previous_velocity_[k]);
+    }
+    previous_velocity_.assign(u, u + n);
+    previous_step_s_ = h;
+}
+
 bool Trial::velocity_step(double h) {
     if (!dense_) return false;
     if (!mass_factored_) mass_factored_ = mass_factor_.compute(mass_.active(), mass_.active_parents());
     if (!mass_factored_) return false;
-    bias_.compute(mb_, mass_, world_.world().getGravity(), bias_rhs_);
+    if (midpoint_velocity_.empty()) {
+        bias_.compute(mb_, mass_, world_.world().getGravity(), bias_rhs_);
+    } else {
+        // The velocity terms at the step's middle (do_step's prediction);
+        // the solve below still starts from the velocity at the step's start.
+        btScalar* u = const_cast<btScalar*>(mb_.getVelocityVector());  // Bullet's own buffer, 6 + DOFs
+        const std::size_t n = midpoint_velocity_.size();
+        for (std::size_t k = 0; k < n; ++k) std::swap(u[k], midpoint_velocity_[k]);
+        bias_.compute(mb_, mass_, world_.world().getGravity(), bias_rhs_);
+        for (std::size_t k = 0; k < n; ++k) std::swap(u[k], midpoint_velocity_[k]);
+    }
     const int first = mass_.first_active();
     acceleration_.assign(bias_rhs_.size(), 0.0);
     for (int k = first; k < bias_rhs_.size(); ++k) acceleration_[k] = bias_rhs_[k];
@@ -614,6 +648,7 @@ void Trial::apply_instant_push(std::size_t i) {
     const Vec3 d = push.direction.normalized();
     const int segment = body_.segment_index(push.segment);
     const double before = state_.kinetic_energy();
+    previous_velocity_.clear();  // the jump is no part of the motion's rate of change
     if (push.kind == PushKind::velocity_change && push.whole_body) {
         mb_.setBaseVel(mb_.getBaseVel() + bt(push.speed_m_s * d));
     } else if (push.kind == PushKind::velocity_change) {
@@ -636,6 +671,7 @@ void Trial::do_step(double h) {
         // start; forces, contacts and the solve are taken at the midpoint.
         q_before_ = state_.q();
         elastic_before_ = elastic_;
+        predict_midpoint_velocity(h);
         world_.drift(0.5 * h);
         state_.update(mb_, world_.link_chain());
     }

@@ -60,13 +60,14 @@ TEST(MidpointSteps, EnergyConservedInFlightWithoutDampingContactsLimits) {
     const double worst = test::largest_energy_change(r);
     std::printf("MEASURED chain tumbling 2 s in the air, midpoint steps of 1/960 s: largest energy change %.4f J of %.1f J\n",
                 worst, e0);
-    EXPECT_LT(worst, 0.005 * std::abs(e0));
-    // Without gravity only the internal energy (rotation and springs) is
-    // left, and the midpoint keeps it worse than Euler: the velocity
-    // products are taken at the start velocity but the midpoint's
-    // positions (measured at 1/960 s: 2.37 J against Euler's 0.89 J of
-    // 37.7 J). The error is the scheme's first-order one, halving with the
-    // step.
+    // A tenth of the Euler test's 0.5 %: with the velocity terms at the
+    // start velocity (session 15) this was 2.5 J.
+    EXPECT_LT(worst, 0.0005 * std::abs(e0));
+    // Without gravity only the internal energy (rotation and springs, 37.7 J)
+    // is left. With the velocity terms mid-step the scheme is second order
+    // here: the change quarters with the step, and is far below Euler's.
+    // (At the start velocity it was first order and worse than Euler:
+    // 2.37 J against 0.89 J at 1/960 s.)
     double change[2];
     for (int k = 0; k < 2; ++k) {
         const SimulationResult g0 = test::chain_tumbling_in_the_air(false, Integrator::midpoint, {}, 1.0 / (960.0 * (k + 1)));
@@ -77,8 +78,8 @@ TEST(MidpointSteps, EnergyConservedInFlightWithoutDampingContactsLimits) {
     std::printf("MEASURED the same without gravity: largest change %.4f J at 1/960 s, %.4f J at 1/1920 s (Euler %.4f J at "
                 "1/960 s)\n",
                 change[0], change[1], euler);
-    EXPECT_LT(change[1], 0.6 * change[0]);
-    EXPECT_GT(change[0], euler);  // what the docs say of it
+    EXPECT_LT(change[1], 0.35 * change[0]);
+    EXPECT_LT(change[0], euler / 5.0);
 }
 
 TEST(MidpointSteps, EnergyNeverIncreasesWithDampingContactsLimits) {
@@ -120,6 +121,36 @@ TEST(MidpointSteps, ToppleIsTracedFarCloserThanByEulerAtTheSameStep) {
     EXPECT_LT(schemes_apart, 0.03);  // the same motion
     EXPECT_GT(euler_error, 0.1);     // the case that tells the schemes apart
     EXPECT_LT(midpoint_error, euler_error / 3.0);
+}
+
+// The android shoved (3 m/s at the torso) and spinning (200 and 150 deg/s)
+// for 2 s in the air, contacts off, damping and the laws on: the Coriolis,
+// centrifugal and gyroscopic terms decide this motion. Taken at the start
+// velocity they left the midpoint first order with half Euler's error;
+// taken mid-step they cut it some twentyfold (docs/engine.md §11).
+SimulationResult tumble_in_the_air(const std::string& integrator, double step_s) {
+    const Case c = load_case(std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json",
+                             {"simulation.contacts=false", "simulation.max_time_s=2.0", "simulation.rest.min_time_s=100",
+                              "initial.angular_velocity_deg_s.0=200", "initial.angular_velocity_deg_s.2=150",
+                              "initial.push.speed=-3", "simulation.integrator=" + integrator,
+                              "simulation.step_s=" + test::exact(step_s)});
+    return simulate(build_case_body(c), c.scene, c.initial, c.settings);
+}
+
+TEST(MidpointSteps, TumbleInTheAirIsTracedWithTheVelocityTermsMidStep) {
+    const double h = 1.0 / 240.0;
+    double error[2];
+    for (const std::string integrator : {"midpoint", "semi_implicit_euler"}) {
+        const SimulationResult coarse = tumble_in_the_air(integrator, h), fine = tumble_in_the_air(integrator, h / 8);
+        ASSERT_EQ(coarse.status, TrialStatus::time_limit) << coarse.status_reason;
+        ASSERT_EQ(fine.status, TrialStatus::time_limit) << fine.status_reason;
+        error[integrator == "midpoint" ? 0 : 1] = test::largest_final_com_distance(coarse, fine);
+    }
+    std::printf("MEASURED android tumbling 2 s in the air at 1/240 s, largest segment COM distance from the same scheme at "
+                "h/8: midpoint %.2f mm, Euler %.2f mm\n",
+                error[0] * 1e3, error[1] * 1e3);
+    EXPECT_LT(error[0], 0.005);
+    EXPECT_LT(error[0], error[1] / 8.0);
 }
 
 }  // namespace
