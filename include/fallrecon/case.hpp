@@ -159,8 +159,10 @@ struct RestCriterion {
 //     forces, contacts and solve are taken there, and the positions go the
 //     other half with the solved velocity (Moreau's midpoint scheme): exact
 //     in free fall, the position-dependent forces (gravity's torques, the
-//     passive curves, the contacts' springs) taken mid-step; still first
-//     order through the velocity-dependent ones, with smaller errors.
+//     passive curves, the contacts' springs) taken mid-step, and the
+//     velocity terms (Coriolis, gyroscopic) at a predicted mid-step velocity:
+//     second order in free motion; still first order through the implicit
+//     damping, the contacts' compliance and friction, with smaller errors.
 enum class Integrator { semi_implicit_euler, midpoint };
 
 // "semi_implicit_euler" or "midpoint", as the case file spells it.
