@@ -3,6 +3,7 @@
 // summarised with main effects in DIR/doe.json.
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -131,8 +132,11 @@ int run_doe(const DoeOptions& options, const std::vector<std::string>& command_l
             std::cout << "best trial " << stage.best->point.trial << ": objective " << stage.best->outcome.objective << "\n";
             for (const search::FactorValue& v : stage.best->point.values) std::cout << "  " << v.name << " = " << v.value << "\n";
         }
-        std::cout << "main effects (relative range):";
-        for (const search::MainEffect& e : stage.screening->effects) std::cout << " " << e.name << " " << 100.0 * e.relative_range << "%";
+        std::cout << "main effects (relative range; relative elementary effect):";
+        for (const search::MainEffect& e : stage.screening->effects) {
+            std::cout << " " << e.name << " " << 100.0 * e.relative_range << "%";
+            if (std::isfinite(e.relative_elementary_effect)) std::cout << "; " << 100.0 * e.relative_elementary_effect << "%";
+        }
         std::cout << "\nwrote " << (out / "doe.json").string() << " and " << run.results_path << "\n";
     }
     return 0;

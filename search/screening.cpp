@@ -23,6 +23,54 @@ double grid_step(const Design& design, const Factor& f) {
     return (f.max - f.min) / f.levels;
 }
 
+// Each factor's elementary effects in a full factorial (screening.hpp): the
+// valid trials indexed by their levels (mixed radix, factor 0 fastest), then
+// every pair one level apart in factor j.
+void add_elementary_effects(const Design& design, const std::vector<TrialRecord>& records, Screening& screening) {
+    if (design.kind != DesignKind::full_factorial) return;
+    const std::size_t n = design.factors.size();
+    std::vector<std::size_t> stride(n, 1);
+    std::size_t cells = 1;
+    for (std::size_t j = 0; j < n; ++j) {
+        stride[j] = cells;
+        cells *= static_cast<std::size_t>(std::max(1, design.factors[j].levels));
+    }
+    std::vector<double> objective(cells, std::numeric_limits<double>::quiet_NaN());
+    for (const TrialRecord& r : records) {
+        if (!is_valid(r.outcome) || r.point.values.size() < n) continue;
+        std::size_t index = 0;
+        bool on_grid = true;
+        for (std::size_t j = 0; j < n; ++j) {
+            const int level = r.point.values[j].level;
+            on_grid = on_grid && level >= 0 && level < design.factors[j].levels;
+            if (on_grid) index += static_cast<std::size_t>(level) * stride[j];
+        }
+        if (on_grid) objective[index] = r.outcome.objective;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+        const int levels = design.factors[j].levels;
+        double sum = 0.0;
+        int pairs = 0;
+        for (std::size_t i = 0; i < cells; ++i) {
+            const int level = static_cast<int>((i / stride[j]) % static_cast<std::size_t>(std::max(1, levels)));
+            if (level + 1 >= levels) continue;
+            const double a = objective[i], b = objective[i + stride[j]];
+            if (std::isnan(a) || std::isnan(b)) continue;
+            sum += std::abs(b - a);
+            ++pairs;
+        }
+        auto effect = std::find_if(screening.effects.begin(), screening.effects.end(),
+                                   [&](const MainEffect& e) { return e.name == design.factors[j].name; });
+        if (effect == screening.effects.end() || pairs == 0) continue;
+        effect->elementary_pairs = pairs;
+        effect->elementary_effect = sum / pairs;
+        const double mean = std::abs(screening.overall_mean);
+        effect->relative_elementary_effect =
+            mean > 0.0 ? effect->elementary_effect / mean
+                       : (effect->elementary_effect == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
+    }
+}
+
 }  // namespace
 
 Screening main_effects(const Design& design, const std::vector<TrialRecord>& records) {
@@ -74,6 +122,7 @@ Screening main_effects(const Design& design, const std::vector<TrialRecord>& rec
         }
         screening.effects.push_back(std::move(effect));
     }
+    add_elementary_effects(design, records, screening);
     // Largest range first; NaN (no data) last; stable keeps design order on ties.
     std::stable_sort(screening.effects.begin(), screening.effects.end(), [](const MainEffect& a, const MainEffect& b) {
         const double ra = std::isnan(a.range) ? -1.0 : a.range;
@@ -90,7 +139,9 @@ DropDecision drop_small_effects(const Design& design, const Screening& screening
         const auto effect = std::find_if(screening.effects.begin(), screening.effects.end(),
                                          [&](const MainEffect& e) { return e.name == f.name; });
         const bool measurable = effect != screening.effects.end() && !std::isnan(effect->relative_range);
-        if (measurable && f.name != top && effect->relative_range < threshold)
+        // NaN (no pairs, or not a full factorial): the paper's rule alone.
+        const bool elementary_small = measurable && !(effect->relative_elementary_effect >= threshold);
+        if (measurable && f.name != top && effect->relative_range < threshold && elementary_small)
             decision.dropped.push_back(FixedFactor{f.name, f.path, effect->best_value});
         else
             decision.kept.push_back(f);

@@ -13,7 +13,18 @@
 // below 2%" across its range; we read that as relative_range < 0.02. The
 // objective is a sum of distances, so overall_mean > 0 whenever any trial
 // missed the target; when it is 0, relative_range is 0 if range is 0, else +inf.
+//
+// A main effect is a mean over every other factor's levels, so a factor
+// whose effect changes sign with another's (or that moves a chaotic outcome
+// by metres either way) can have a main effect near 0 and still decide the
+// fall: measured, the stairwell's heading at 1.2 % of the mean while a
+// 0.050 m fit needed it (docs/reconstruct.md, "Session 16"). A full
+// factorial also gives each factor's elementary effects (Morris's
+// mu*): the mean |change of the objective| between neighbouring levels of
+// that factor with every other factor held, which counts such an effect
+// whole. The drop rule needs both to be small.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -36,6 +47,12 @@ struct MainEffect {
     double relative_range = 0.0;
     int best_level = -1;          // lowest mean objective
     double best_value = 0.0;
+    // Full factorial: mean |objective difference| over the pairs of valid
+    // trials one level apart in this factor and equal in every other
+    // (NaN for LHS/Sobol, or without such a pair), and it over overall_mean.
+    double elementary_effect = std::numeric_limits<double>::quiet_NaN();
+    double relative_elementary_effect = std::numeric_limits<double>::quiet_NaN();
+    int elementary_pairs = 0;
 };
 
 struct Screening {
@@ -51,9 +68,11 @@ struct DropDecision {
     std::vector<FixedFactor> dropped;  // held at their best level
 };
 
-// Drops every factor with relative_range < threshold, held at its best
-// level; but always keeps the top-ranked factor, so that a stage has
-// something left to vary. A factor without any valid trial is kept.
+// Drops every factor with relative_range < threshold (the paper's rule)
+// whose relative elementary effect, where the design has one, is below the
+// threshold too; held at its best level. Always keeps the top-ranked
+// factor, so that a stage has something left to vary. A factor without any
+// valid trial is kept.
 DropDecision drop_small_effects(const Design& design, const Screening& screening, double threshold);
 
 // New ranges centred on the best trial's values: best +- steps grid steps

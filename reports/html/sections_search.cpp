@@ -39,9 +39,19 @@ void search_section(HtmlPage& page, const RunFolder& folder) {
             if (effect.contains("relative_range") && effect["relative_range"].is_number() && importance.size() < 64)
                 importance.push_back({effect["relative_range"].get<double>(), name});
         }
+        // The drop rule reads both numbers (docs/search.md, "Screening").
+        std::string sizes;
+        for (const json& effect : stage["main_effects"]) {
+            if (!effect.contains("relative_range") || !effect["relative_range"].is_number()) continue;
+            sizes += (sizes.empty() ? "" : "; ") + effect.value("name", std::string("?")) + " " +
+                     shown(100.0 * effect["relative_range"].get<double>(), 1) + " %";
+            if (effect.contains("relative_elementary_effect") && effect["relative_elementary_effect"].is_number())
+                sizes += " (elementary " + shown(100.0 * effect["relative_elementary_effect"].get<double>(), 1) + " %)";
+        }
         if (!plots.empty()) {
             page.figures_row(plots, "Stage " + stage.value("name", std::string("?")) + " (" + stage.value("design", std::string("?")) +
-                                        ", " + std::to_string(stage.value("trials", 0)) + " trials): mean objective at each level.");
+                                        ", " + std::to_string(stage.value("trials", 0)) + " trials): mean objective at each level." +
+                                        (sizes.empty() ? "" : " Range of the level means over the mean objective: " + sizes + "."));
             ++plotted;
         }
         if (stage.contains("dropped") && stage["dropped"].is_array() && !stage["dropped"].empty()) {

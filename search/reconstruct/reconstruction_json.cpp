@@ -122,7 +122,10 @@ json stage_to_json(const search::StageSummary& stage) {
                 levels.push_back({{"level", l.level}, {"value", l.value},
                                   {"mean_objective", number_or_null(l.mean_objective)}, {"trials", l.trials}});
             effects.push_back({{"name", e.name}, {"range", number_or_null(e.range)},
-                               {"relative_range", number_or_null(e.relative_range)}, {"best_level", e.best_level},
+                               {"relative_range", number_or_null(e.relative_range)},
+                               {"elementary_effect", number_or_null(e.elementary_effect)},
+                               {"relative_elementary_effect", number_or_null(e.relative_elementary_effect)},
+                               {"elementary_pairs", e.elementary_pairs}, {"best_level", e.best_level},
                                {"best_value", e.best_value}, {"levels", levels}});
         }
     }
@@ -217,7 +220,11 @@ std::string reconstruction_summary(const Reconstruction& r, const Reconstruction
         if (s.screening) {
             out << "; effects:";
             for (const search::MainEffect& e : s.screening->effects)
+            {
                 out << " " << e.name << " " << fmt(100.0 * e.relative_range, 1) << "%";
+                if (std::isfinite(e.relative_elementary_effect))
+                    out << " (elementary " << fmt(100.0 * e.relative_elementary_effect, 1) << "%)";
+            }
         }
         for (const search::FixedFactor& d : s.dropped) out << "; dropped " << d.name << " at " << fmt(d.value, 4);
         out << "\n";

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "analytic_objectives.hpp"
 
@@ -46,6 +47,61 @@ TEST(Screening, MainEffectsDropNoEffectAndKeepOneThatMatters) {
     EXPECT_EQ(d.dropped[1].path, "/c");
     // With a threshold below c's 0.8 %, c stays.
     EXPECT_EQ(drop_small_effects(design, s, 0.005).kept.size(), 2u);
+}
+
+// f = 10 + a b + 0.01 c + 3 d on a, b in {-1, 0, 1}: a and b have no main
+// effect at all (a b averages to 0 over the other's levels), yet each moves
+// the objective by |b| or |a| wherever the other is not 0. The paper's rule
+// alone would hold both fixed; c is small by both measures; d leads.
+TrialOutcome interacting(const TrialPoint& p) {
+    return TrialOutcome{10.0 + value_of(p, "a") * value_of(p, "b") + 0.01 * value_of(p, "c") + 3.0 * value_of(p, "d"),
+                        {}, "ok", ""};
+}
+
+TEST(Screening, ElementaryEffectsKeepAFactorWhoseMainEffectCancels) {
+    const Design design = full_factorial(
+        {{"a", "/a", -1.0, 1.0, 3}, {"b", "/b", -1.0, 1.0, 3}, {"c", "/c", 0.0, 2.0, 3}, {"d", "/d", 0.0, 1.0, 3}});
+    const RunResult run = run_trials(design, interacting, RunOptions{});
+    const Screening s = main_effects(design, run.records);
+    const MainEffect& a = effect_of(s, "a");
+    const MainEffect& b = effect_of(s, "b");
+    const MainEffect& c = effect_of(s, "c");
+    EXPECT_NEAR(a.range, 0.0, 1e-12);
+    EXPECT_NEAR(b.range, 0.0, 1e-12);
+    // a's neighbouring levels differ by |b| (b, c, d held): 2 x 27 pairs, mean |b| = 2/3.
+    EXPECT_EQ(a.elementary_pairs, 54);
+    EXPECT_NEAR(a.elementary_effect, 2.0 / 3.0, 1e-12);
+    EXPECT_NEAR(a.relative_elementary_effect, (2.0 / 3.0) / s.overall_mean, 1e-12);
+    EXPECT_NEAR(b.elementary_effect, 2.0 / 3.0, 1e-12);
+    EXPECT_NEAR(c.elementary_effect, 0.01, 1e-12);
+    EXPECT_NEAR(c.range, 0.02, 1e-12);
+    EXPECT_EQ(s.effects.front().name, "d");
+    const DropDecision decision = drop_small_effects(design, s, 0.02);
+    ASSERT_EQ(decision.dropped.size(), 1u);
+    EXPECT_EQ(decision.dropped[0].name, "c");
+    ASSERT_EQ(decision.kept.size(), 3u);
+    EXPECT_EQ(decision.kept[0].name, "a");
+    EXPECT_EQ(decision.kept[1].name, "b");
+    EXPECT_EQ(decision.kept[2].name, "d");
+}
+
+TEST(Screening, ElementaryEffectsNeedAFullFactorialAndValidNeighbours) {
+    // LHS: no pairs one level apart with the rest held, so the paper's rule alone.
+    const Design lhs = latin_hypercube({{"a", "", 0.0, 1.0, 4}, {"b", "", 0.0, 1.0, 4}}, 40, 3);
+    const RunResult run = run_trials(lhs, [](const TrialPoint& p) {
+        return TrialOutcome{1.0 + value_of(p, "a"), {}, "ok", ""};
+    }, RunOptions{});
+    const Screening s = main_effects(lhs, run.records);
+    EXPECT_TRUE(std::isnan(effect_of(s, "a").elementary_effect));
+    EXPECT_EQ(effect_of(s, "a").elementary_pairs, 0);
+    // A full factorial whose trials went unstable: their pairs are left out.
+    const Design grid = full_factorial({{"a", "", 0.0, 1.0, 3}});
+    std::vector<TrialRecord> records = {{grid.points[0], {1.0, {}, "ok", ""}},
+                                        {grid.points[1], {9.0, {}, "unstable", ""}},
+                                        {grid.points[2], {2.0, {}, "ok", ""}}};
+    const Screening g = main_effects(grid, records);
+    EXPECT_EQ(effect_of(g, "a").elementary_pairs, 0);
+    EXPECT_TRUE(std::isnan(effect_of(g, "a").relative_elementary_effect));
 }
 
 TEST(Screening, InvalidTrialsAreLeftOut) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fallrecon/error.hpp"
+#include "html/html_page.hpp"
 #include "html/write_report.hpp"
 #include "reports/html/report_test_support.hpp"
 
@@ -124,6 +125,15 @@ TEST(Report, StairwellReconstructionReportEqualsReconstructionJson) {
     EXPECT_TRUE(fs::exists(dir / "fall.gltf"));
     // One main-effect plot per unknown, the histogram, the map, the trace.
     EXPECT_EQ(count_in_section(html, "search", "<svg"), 5 + 3);
+    // The screen's caption gives both numbers the drop rule reads, the
+    // full factorial's elementary effect among them.
+    for (const json& e : r["stages"][0]["main_effects"]) {
+        ASSERT_TRUE(e["relative_elementary_effect"].is_number()) << e["name"];
+        EXPECT_NE(html.find(e["name"].get<std::string>() + " " + shown(100.0 * e["relative_range"].get<double>(), 1) +
+                            " % (elementary " + shown(100.0 * e["relative_elementary_effect"].get<double>(), 1) + " %)"),
+                  std::string::npos)
+            << e["name"];
+    }
     // Every found segment in both views.
     const json c = read_json(dir / "case.json");
     const int found = static_cast<int>(c["evidence"]["found_posture"].size());

@@ -342,8 +342,13 @@ TEST(ReconstructFake, ScreeningDropsTheFactorWithoutEffect) {
     ASSERT_EQ(screen.dropped.size(), 1u);
     EXPECT_EQ(screen.dropped[0].name, "omega");
     for (const search::MainEffect& e : screen.screening->effects) {
+        // Every factor of the 3^5 screen has its 2 x 81 neighbour pairs (no
+        // trial of the fake fails); omega moves nothing either way.
+        EXPECT_EQ(e.elementary_pairs, 162) << e.name;
         if (e.name == "omega") EXPECT_DOUBLE_EQ(e.range, 0.0);
+        if (e.name == "omega") EXPECT_DOUBLE_EQ(e.elementary_effect, 0.0);
         if (e.name == "theta") EXPECT_GT(e.relative_range, 0.02);
+        if (e.name == "theta") EXPECT_GT(e.relative_elementary_effect, 0.02);
     }
     EXPECT_EQ(r.search.stages.back().design.factors.size(), 4u);
 }
