@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "analytic_objectives.hpp"
 
@@ -77,24 +79,15 @@ TEST(Screening, ElementaryEffectsKeepAFactorWhoseMainEffectCancels) {
     EXPECT_NEAR(c.range, 0.02, 1e-12);
     EXPECT_EQ(s.effects.front().name, "d");
     const DropDecision decision = drop_small_effects(design, s, 0.02);
-    ASSERT_EQ(decision.dropped.size(), 1u);
-    EXPECT_EQ(decision.dropped[0].name, "c");
-    ASSERT_EQ(decision.kept.size(), 3u);
-    EXPECT_EQ(decision.kept[0].name, "a");
-    EXPECT_EQ(decision.kept[1].name, "b");
-    EXPECT_EQ(decision.kept[2].name, "d");
+    std::vector<std::string> kept, dropped;
+    for (const Factor& f : decision.kept) kept.push_back(f.name);
+    for (const FixedFactor& f : decision.dropped) dropped.push_back(f.name);
+    EXPECT_EQ(kept, (std::vector<std::string>{"a", "b", "d"}));
+    EXPECT_EQ(dropped, (std::vector<std::string>{"c"}));
 }
 
-TEST(Screening, ElementaryEffectsNeedAFullFactorialAndValidNeighbours) {
-    // LHS: no pairs one level apart with the rest held, so the paper's rule alone.
-    const Design lhs = latin_hypercube({{"a", "", 0.0, 1.0, 4}, {"b", "", 0.0, 1.0, 4}}, 40, 3);
-    const RunResult run = run_trials(lhs, [](const TrialPoint& p) {
-        return TrialOutcome{1.0 + value_of(p, "a"), {}, "ok", ""};
-    }, RunOptions{});
-    const Screening s = main_effects(lhs, run.records);
-    EXPECT_TRUE(std::isnan(effect_of(s, "a").elementary_effect));
-    EXPECT_EQ(effect_of(s, "a").elementary_pairs, 0);
-    // A full factorial whose trials went unstable: their pairs are left out.
+TEST(Screening, ElementaryEffectsLeaveOutInvalidNeighbours) {
+    // A full factorial whose middle trial went unstable: both its pairs go.
     const Design grid = full_factorial({{"a", "", 0.0, 1.0, 3}});
     std::vector<TrialRecord> records = {{grid.points[0], {1.0, {}, "ok", ""}},
                                         {grid.points[1], {9.0, {}, "unstable", ""}},
@@ -127,6 +120,9 @@ TEST(Screening, LhsUsesBins) {
     EXPECT_EQ(a.best_level, 0);
     EXPECT_EQ(a.best_value, 0.125);                                 // bin centre
     EXPECT_EQ(s.effects.front().name, "a");
+    // No pairs one level apart with the rest held: the paper's rule alone.
+    EXPECT_TRUE(std::isnan(a.elementary_effect));
+    EXPECT_EQ(a.elementary_pairs, 0);
 }
 
 TEST(Narrowing, AroundBestTrialClippedToOriginalRange) {
