@@ -368,9 +368,6 @@ bool Trial::engine_velocity_step_allowed() {
            c.direct_contact_rows && !(settings_.joint_limits && c.joint_limit_backstop) && !c.use_rk4;
 }
 
-// u += h M^-1 (Q - C) at the state Bullet's step starts from (positions as
-// in do_step, which built M; forces as accumulated). False: M could not be
-// factored, Bullet takes the step.
 // The Coriolis, centrifugal and gyroscopic terms of a midpoint step are
 // taken at u + ½ h du/dt, du/dt from the last (sub)step's velocity change
 // (contacts and stops included): at the start velocity they left the step
@@ -389,6 +386,9 @@ void Trial::predict_midpoint_velocity(double h) {
     previous_step_s_ = h;
 }
 
+// u += h M^-1 (Q - C) at the state Bullet's step starts from (positions as
+// in do_step, which built M; forces as accumulated). False: M could not be
+// factored, Bullet takes the step.
 bool Trial::velocity_step(double h) {
     if (!dense_) return false;
     if (!mass_factored_) mass_factored_ = mass_factor_.compute(mass_.active(), mass_.active_parents());
