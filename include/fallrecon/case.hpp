@@ -161,7 +161,7 @@ struct RestCriterion {
 //     in free fall, the position-dependent forces (gravity's torques, the
 //     passive curves, the contacts' springs) taken mid-step, and the
 //     velocity terms (Coriolis, gyroscopic) at a predicted mid-step velocity:
-//     second order in free motion; still first order through the implicit
+//     second order in undamped free motion; still first order through the implicit
 //     damping, the contacts' compliance and friction, with smaller errors.
 enum class Integrator { semi_implicit_euler, midpoint };
 
