@@ -41,17 +41,27 @@ void search_section(HtmlPage& page, const RunFolder& folder) {
         }
         // The drop rule reads both numbers (docs/search.md, "Screening").
         std::string sizes;
+        bool elementary = false;
         for (const json& effect : stage["main_effects"]) {
             if (!effect.contains("relative_range") || !effect["relative_range"].is_number()) continue;
             sizes += (sizes.empty() ? "" : "; ") + effect.value("name", std::string("?")) + " " +
                      shown(100.0 * effect["relative_range"].get<double>(), 1) + " %";
-            if (effect.contains("relative_elementary_effect") && effect["relative_elementary_effect"].is_number())
+            if (effect.contains("relative_elementary_effect") && effect["relative_elementary_effect"].is_number()) {
                 sizes += " (elementary " + shown(100.0 * effect["relative_elementary_effect"].get<double>(), 1) + " %)";
+                elementary = true;
+            }
         }
+        const std::string sizes_text =
+            sizes.empty() ? ""
+            : elementary  ? " Each factor's range of level means over the mean objective, and (elementary) its mean change between "
+                            "neighbouring levels with the other factors held, over the same mean; a factor is dropped only when "
+                            "both are below the stage's threshold: " + sizes + "."
+                          : " Each factor's range of level means over the mean objective (a factor below the stage's threshold "
+                            "is dropped): " + sizes + ".";
         if (!plots.empty()) {
             page.figures_row(plots, "Stage " + stage.value("name", std::string("?")) + " (" + stage.value("design", std::string("?")) +
                                         ", " + std::to_string(stage.value("trials", 0)) + " trials): mean objective at each level." +
-                                        (sizes.empty() ? "" : " Range of the level means over the mean objective: " + sizes + "."));
+                                        sizes_text);
             ++plotted;
         }
         if (stage.contains("dropped") && stage["dropped"].is_array() && !stage["dropped"].empty()) {
