@@ -399,10 +399,9 @@ bool Trial::velocity_step(double h) {
         // The velocity terms at the step's middle (do_step's prediction);
         // the solve below still starts from the velocity at the step's start.
         btScalar* u = const_cast<btScalar*>(mb_.getVelocityVector());  // Bullet's own buffer, 6 + DOFs
-        const std::size_t n = midpoint_velocity_.size();
-        for (std::size_t k = 0; k < n; ++k) std::swap(u[k], midpoint_velocity_[k]);
+        std::swap_ranges(midpoint_velocity_.begin(), midpoint_velocity_.end(), u);
         bias_.compute(mb_, mass_, world_.world().getGravity(), bias_rhs_);
-        for (std::size_t k = 0; k < n; ++k) std::swap(u[k], midpoint_velocity_[k]);
+        std::swap_ranges(midpoint_velocity_.begin(), midpoint_velocity_.end(), u);
     }
     const int first = mass_.first_active();
     acceleration_.assign(bias_rhs_.size(), 0.0);

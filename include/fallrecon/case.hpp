@@ -215,8 +215,8 @@ struct SimulationSettings {
     // default: every figure of the repository but those of session 14 was
     // measured with the stop law (docs/engine.md, "Rigid stops").
     bool rigid_stops = false;
-    // Off the default: every figure of the repository but those of session
-    // 15 was measured with semi-implicit Euler.
+    // Off the default: every figure of the repository but those of sessions
+    // 15 and 16 was measured with semi-implicit Euler.
     Integrator integrator = Integrator::semi_implicit_euler;
     RestCriterion rest;
     // Energy growth beyond this (J, relative to the energy put in) flags the trial unstable.

@@ -84,9 +84,9 @@ NumericalVariant stop_model_variant(bool stop_rows, bool rigid_stops);
 
 // The fit again with the other integrator: midpoint steps when the case
 // keeps Bullet's semi-implicit Euler (the default), Euler when it sets
-// simulation.integrator "midpoint". Both are first order, with error
-// constants 2 to 15 times apart on the stairwell's falls (docs/engine.md
-// section 11), so a verdict that the integrator decides is not the
+// simulation.integrator "midpoint". Their errors at 1/240 s are 6 (a
+// topple) to 34 (a tumble in the air) times apart in the tests
+// (docs/engine.md section 11), so a verdict that the integrator decides is not the
 // evidence's. The value is the integrator's index in its enum (the case
 // schema's closed set of names).
 NumericalVariant integrator_variant(Integrator integrator);

@@ -219,8 +219,7 @@ std::string reconstruction_summary(const Reconstruction& r, const Reconstruction
         if (s.best) out << ", best " << fmt(s.best->outcome.objective, 3) << unit;
         if (s.screening) {
             out << "; effects:";
-            for (const search::MainEffect& e : s.screening->effects)
-            {
+            for (const search::MainEffect& e : s.screening->effects) {
                 out << " " << e.name << " " << fmt(100.0 * e.relative_range, 1) << "%";
                 if (std::isfinite(e.relative_elementary_effect))
                     out << " (elementary " << fmt(100.0 * e.relative_elementary_effect, 1) << "%)";
