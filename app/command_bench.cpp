@@ -163,13 +163,17 @@ int run_speed(SpeedOptions options) {
                                {"min_wall_ms", *std::min_element(wall_ms.begin(), wall_ms.end())},
                                {"wall_ms", wall_ms},
                                {"steps", result.steps},
+                               // What a converged step makes the measure: the trial's cost is
+                               // this times the steps the step size needs.
+                               {"median_wall_us_per_step", result.steps > 0 ? 1e3 * quantile(wall_ms, 0.5) / static_cast<double>(result.steps) : 0.0},
                                {"substepped_base_steps", substepped == result.settings.end() ? 0.0 : substepped->second},
                                {"status", to_string(result.status)},
                                {"status_reason", result.status_reason},
                                {"end_time_s", result.end_time_s}};
         if (!options.common.quiet)
             std::cerr << v.name << ": median " << item["median_wall_ms"].get<double>() << " ms wall, "
-                      << item["median_cpu_ms"].get<double>() << " ms CPU, " << result.steps << " steps, "
+                      << item["median_cpu_ms"].get<double>() << " ms CPU, " << result.steps << " steps ("
+                      << item["median_wall_us_per_step"].get<double>() << " us each), "
                       << result.status_reason << " at " << result.end_time_s << " s\n";
         list.push_back(std::move(item));
     }
@@ -280,6 +284,9 @@ nlohmann::json comparison(const std::vector<std::vector<RunOutcome>>& runs, int 
             {"median_m", quantile(distances, 0.5)},
             {"p90_m", quantile(distances, 0.9)},
             {"max_m", distances.empty() ? std::nan("") : *std::max_element(distances.begin(), distances.end())},
+            // The 5 cm: the median is within it exactly when at least
+            // half of the trials are, and this count says by how much.
+            {"within_5cm", std::count_if(distances.begin(), distances.end(), [](double d) { return d <= 0.05; })},
             {"trials", runs.size()},
             {"non_finite", non_finite},
             {"status_differs", status_differs}};
@@ -376,8 +383,9 @@ int run_convergence(ConvergenceOptions options) {
     if (!common.quiet) {
         auto line = [](const char* what, const nlohmann::json& c) {
             std::cerr << what << ": median " << c["median_m"].get<double>() << " m, P90 " << c["p90_m"].get<double>()
-                      << " m, max " << c["max_m"].get<double>() << " m, status differs in " << c["status_differs"].get<int>()
-                      << " of " << c["trials"].get<std::size_t>() << "\n";
+                      << " m, max " << c["max_m"].get<double>() << " m, " << c["within_5cm"].get<long>()
+                      << " within 5 cm, status differs in " << c["status_differs"].get<int>() << " of "
+                      << c["trials"].get<std::size_t>() << "\n";
         };
         std::cerr << "convergence over " << trials << " trials at h = " << h << " s, N = " << n << " (" << wall << " s)\n";
         line("h vs h/2", out["step"]);

@@ -66,6 +66,10 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
         EXPECT_GE(c.at("max_m").get<double>(), c.at("p90_m").get<double>());
         EXPECT_GE(c.at("status_differs").get<int>(), 0);
     }
+    // The count within the 5 cm, from the trials' own distances.
+    long within = 0;
+    for (const nlohmann::json& trial : j.at("trials")) within += trial.at("step_distance_m").get<double>() <= 0.05;
+    EXPECT_EQ(j.at("step").at("within_5cm").get<long>(), within);
     // Trials in design order, each with its four runs.
     for (std::size_t t = 0; t < j.at("trials").size(); ++t) {
         const nlohmann::json& trial = j.at("trials")[t];
@@ -112,7 +116,12 @@ TEST(BenchCommand, SpeedReportsEveryVariant) {
     EXPECT_EQ(j.at("variants")[0].at("variant"), "all_on");
     EXPECT_EQ(j.at("variants")[1].at("self_collision"), false);
     EXPECT_EQ(j.at("variants")[2].at("joint_limits"), false);
-    for (const nlohmann::json& v : j.at("variants")) EXPECT_GT(v.at("steps").get<int>(), 0);
+    for (const nlohmann::json& v : j.at("variants")) {
+        EXPECT_GT(v.at("steps").get<int>(), 0);
+        // The per-step cost is the trial's median over its steps.
+        EXPECT_DOUBLE_EQ(v.at("median_wall_us_per_step").get<double>(),
+                         1e3 * v.at("median_wall_ms").get<double>() / v.at("steps").get<double>());
+    }
 }
 
 const std::string kStairwellCase = std::string(FALLRECON_SOURCE_DIR) + "/cases/stairwell/stairwell.json";
