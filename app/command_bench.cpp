@@ -163,9 +163,10 @@ int run_speed(SpeedOptions options) {
                                {"min_wall_ms", *std::min_element(wall_ms.begin(), wall_ms.end())},
                                {"wall_ms", wall_ms},
                                {"steps", result.steps},
-                               // What a converged step makes the measure: the trial's cost is
-                               // this times the steps the step size needs.
-                               {"median_wall_us_per_step", result.steps > 0 ? 1e3 * quantile(wall_ms, 0.5) / static_cast<double>(result.steps) : 0.0},
+                               // Once the step must be small enough to converge, this is the
+                               // measure: a trial costs it times the steps its step size needs.
+                               {"median_wall_us_per_step",
+                                result.steps > 0 ? 1e3 * quantile(wall_ms, 0.5) / static_cast<double>(result.steps) : 0.0},
                                {"substepped_base_steps", substepped == result.settings.end() ? 0.0 : substepped->second},
                                {"status", to_string(result.status)},
                                {"status_reason", result.status_reason},

@@ -66,10 +66,6 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
         EXPECT_GE(c.at("max_m").get<double>(), c.at("p90_m").get<double>());
         EXPECT_GE(c.at("status_differs").get<int>(), 0);
     }
-    // The count within the 5 cm, from the trials' own distances.
-    long within = 0;
-    for (const nlohmann::json& trial : j.at("trials")) within += trial.at("step_distance_m").get<double>() <= 0.05;
-    EXPECT_EQ(j.at("step").at("within_5cm").get<long>(), within);
     // Trials in design order, each with its four runs.
     for (std::size_t t = 0; t < j.at("trials").size(); ++t) {
         const nlohmann::json& trial = j.at("trials")[t];
@@ -79,6 +75,27 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
         EXPECT_GT(trial.at("nudge_distance_m").get<double>(), 0.0);
         EXPECT_LE(trial.at("runs")[0].at("end_time_s").get<double>(), 0.05 + 1e-9);
     }
+}
+
+// The count within the 5 cm, on a design whose trials fall on both
+// sides of it (1 s of the example fall: 1-24 cm between h and h/2), so a
+// wrong count, comparison or threshold shows.
+TEST(BenchCommand, ConvergenceCountsTheTrialsWithinFiveCentimetres) {
+    const auto out = temp_file("convergence_within.json");
+    ASSERT_EQ(run("bench convergence --case " + kExampleCase + " --levels 2 --max-time 1 --threads 2 --quiet --out " +
+                  out.string()),
+              0);
+    const nlohmann::json j = read_json(out);
+    const std::pair<const char*, const char*> keys[] = {
+        {"step", "step_distance_m"}, {"iterations", "iterations_distance_m"}, {"nudge", "nudge_distance_m"}};
+    for (const auto& [comparison, per_trial] : keys) {
+        long within = 0;
+        for (const nlohmann::json& trial : j.at("trials")) within += trial.at(per_trial).get<double>() <= 0.05;
+        EXPECT_EQ(j.at(comparison).at("within_5cm").get<long>(), within) << comparison;
+    }
+    const long step_within = j.at("step").at("within_5cm").get<long>();
+    EXPECT_GT(step_within, 0);
+    EXPECT_LT(step_within, 32);
 }
 
 // With a contact resolution set, a loaded contact's substep is r / rate
