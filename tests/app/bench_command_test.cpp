@@ -34,12 +34,19 @@ nlohmann::json read_json(const std::filesystem::path& path) {
     return nlohmann::json::parse(in);
 }
 
-TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
-    const auto out = temp_file("convergence.json");
-    ASSERT_EQ(run("bench convergence --case " + kExampleCase + " --levels 2 --max-time 0.05 --threads 2 --quiet --out " +
-                  out.string()),
+// A two-level (2^5-trial) convergence design of the example fall, cut at
+// max_time seconds, on two threads; its JSON, or a test failure.
+nlohmann::json run_tiny_convergence(const std::string& name, const std::string& max_time,
+                                    const std::string& extra = "") {
+    const auto out = temp_file(name);
+    EXPECT_EQ(run("bench convergence --case " + kExampleCase + " --levels 2 --max-time " + max_time +
+                  " --threads 2 --quiet " + extra + " --out " + out.string()),
               0);
-    const nlohmann::json j = read_json(out);
+    return read_json(out);
+}
+
+TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
+    const nlohmann::json j = run_tiny_convergence("convergence.json", "0.05");
     EXPECT_EQ(j.at("format"), "fallrecon-bench-convergence");
     // The example case has no unknowns: the documented fallback mapping of
     // seed 003 Table 5's five unknowns applies, 2^5 trials.
@@ -58,7 +65,7 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
     // about the nudge itself (1e-9 of x's 1 m range, on three segments). A few
     // (10 m/s shoves at x = 1 m) already carry 1e-5 m then (docs/engine.md).
     EXPECT_LT(j.at("nudge").at("median_m").get<double>(), 1e-7);
-        for (const char* key : {"step", "iterations", "nudge"}) {
+    for (const char* key : {"step", "iterations", "nudge"}) {
         const nlohmann::json& c = j.at(key);
         EXPECT_EQ(c.at("trials").get<int>(), 32);
         EXPECT_GE(c.at("median_m").get<double>(), 0.0);
@@ -81,11 +88,7 @@ TEST(BenchCommand, ConvergenceOnATinyDesignWritesTheDocumentedKeys) {
 // sides of it (1 s of the example fall: 1-24 cm between h and h/2), so a
 // wrong count, comparison or threshold shows.
 TEST(BenchCommand, ConvergenceCountsTheTrialsWithinFiveCentimetres) {
-    const auto out = temp_file("convergence_within.json");
-    ASSERT_EQ(run("bench convergence --case " + kExampleCase + " --levels 2 --max-time 1 --threads 2 --quiet --out " +
-                  out.string()),
-              0);
-    const nlohmann::json j = read_json(out);
+    const nlohmann::json j = run_tiny_convergence("convergence_within.json", "1");
     const std::pair<const char*, const char*> keys[] = {
         {"step", "step_distance_m"}, {"iterations", "iterations_distance_m"}, {"nudge", "nudge_distance_m"}};
     for (const auto& [comparison, per_trial] : keys) {
@@ -102,11 +105,8 @@ TEST(BenchCommand, ConvergenceCountsTheTrialsWithinFiveCentimetres) {
 // whatever h is, so the h/2 run halves the resolution too; otherwise both
 // runs would share their effective step wherever a contact is loaded.
 TEST(BenchCommand, ConvergenceHalvesTheContactResolutionWithTheStep) {
-    const auto out = temp_file("convergence_resolved.json");
-    ASSERT_EQ(run("bench convergence --case " + kExampleCase +
-                  " --levels 2 --max-time 0.02 --threads 2 --quiet --set simulation.contact_resolution=0.1 --out " + out.string()),
-              0);
-    const nlohmann::json j = read_json(out);
+    const nlohmann::json j =
+        run_tiny_convergence("convergence_resolved.json", "0.02", "--set simulation.contact_resolution=0.1");
     EXPECT_DOUBLE_EQ(j.at("settings")[0].at("contact_resolution").get<double>(), 0.1);
     EXPECT_DOUBLE_EQ(j.at("settings")[1].at("contact_resolution").get<double>(), 0.05);
     EXPECT_DOUBLE_EQ(j.at("settings")[2].at("contact_resolution").get<double>(), 0.1);
