@@ -285,8 +285,9 @@ nlohmann::json comparison(const std::vector<std::vector<RunOutcome>>& runs, int 
             {"median_m", quantile(distances, 0.5)},
             {"p90_m", quantile(distances, 0.9)},
             {"max_m", distances.empty() ? std::nan("") : *std::max_element(distances.begin(), distances.end())},
-            // The 5 cm: the median is within it exactly when at least
-            // half of the trials are, and this count says by how much.
+            // The 5 cm: with an odd number of trials the median is
+            // within it exactly when at least half of them are, and this
+            // count says by how much.
             {"within_5cm", std::count_if(distances.begin(), distances.end(), [](double d) { return d <= 0.05; })},
             {"trials", runs.size()},
             {"non_finite", non_finite},
